@@ -1,0 +1,28 @@
+# Two commands for a fresh machine (Debian, Python 3.11, pip):
+#   make demo   set up .venv and run the main job
+#   make test   set up .venv and run every test (unit, node over localhost DDS, packaging, lint)
+PYTHON ?= python3
+VENV ?= .venv
+BIN := $(VENV)/bin
+STAMP := $(VENV)/.installed
+OUT ?= out
+
+# DDS stays on this machine; a domain of our own unless the caller chose one.
+export ROS_AUTOMATIC_DISCOVERY_RANGE := LOCALHOST
+export ROS_DOMAIN_ID ?= 57
+
+.PHONY: demo test clean
+
+$(STAMP): setup.py setup.cfg package.xml requirements-ros.txt requirements-test.txt
+	$(PYTHON) -m venv $(VENV)
+	$(BIN)/python -m pip install --quiet --disable-pip-version-check -e '.[ros,test]'
+	touch $(STAMP)
+
+demo: $(STAMP)
+	$(BIN)/tire_force_paper --out $(OUT)/paper
+
+test: $(STAMP)
+	$(BIN)/python -m pytest test
+
+clean:
+	rm -rf $(VENV) build install log $(OUT)

@@ -1,0 +1,1 @@
+"""tire_force_node: tire forces from wheel slip and load, live (ROS 2) and offline."""
