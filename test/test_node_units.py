@@ -1,0 +1,324 @@
+"""The node's pure parts: parameter table, stale rule, diagnostics, YAML, launch, share dir."""
+
+import ast
+from importlib import metadata
+import math
+from pathlib import Path
+
+from diagnostic_msgs.msg import DiagnosticStatus
+import pytest
+from tire_force_node import config_file, share
+from tire_force_node.diagnostics import Throttle, wheel_level, wheel_status, WheelCounters
+from tire_force_node.models import make_model, MODEL_CLASSES, MODEL_NAMES
+from tire_force_node.ros_parameters import (check_wheels, DEFAULT_WHEELS, frame_id_name,
+                                            model_parameter_descriptor, NODE_SETTINGS,
+                                            ParameterTable, setting_descriptor)
+from tire_force_node.wheel_inputs import WheelInputs
+import yaml
+
+ROOT = Path(__file__).resolve().parents[1]
+NS = 1_000_000_000
+
+
+@pytest.fixture
+def table():
+    return ParameterTable(DEFAULT_WHEELS)
+
+
+@pytest.fixture
+def state(table):
+    return table.build(table.defaults())
+
+
+# Parameter table ------------------------------------------------------------------------
+
+def test_every_model_parameter_has_a_ros_name_and_descriptor(table):
+    declared = {name: descriptor for name, _, descriptor in table.declarations()}
+    for model, cls in MODEL_CLASSES.items():
+        for spec in cls.PARAMETERS:
+            descriptor = declared[f'{model}.{spec.name}']
+            assert spec.description in descriptor.description
+            assert spec.range_text() in descriptor.description
+            if spec.unit:
+                assert f'unit: {spec.unit}' in descriptor.description
+            if spec.kind == 'string':
+                assert all(choice in descriptor.description for choice in spec.choices)
+                assert not descriptor.floating_point_range
+            elif math.isfinite(spec.minimum) or math.isfinite(spec.maximum):
+                (fp_range,) = descriptor.floating_point_range
+                if math.isfinite(spec.minimum):
+                    assert fp_range.from_value == spec.minimum
+                if math.isfinite(spec.maximum):
+                    assert fp_range.to_value == spec.maximum
+                assert fp_range.from_value < fp_range.to_value
+            else:
+                assert not descriptor.floating_point_range
+
+
+def test_node_settings_descriptors_state_their_range_and_choices():
+    for setting in NODE_SETTINGS:
+        descriptor = setting_descriptor(setting)
+        assert descriptor.read_only == setting.read_only
+        for choice in setting.choices:
+            assert choice in descriptor.description
+    by_name = {s.name: setting_descriptor(s) for s in NODE_SETTINGS}
+    assert by_name['wheels'].read_only and not by_name['model'].read_only
+    assert all(name in by_name['model'].description for name in MODEL_NAMES)
+    assert by_name['load_timeout'].floating_point_range[0].from_value == 0.0
+    assert by_name['output_depth'].integer_range[0].from_value == 1
+
+
+def test_unsupported_parameter_kind_is_refused():
+    from tire_force_node.models.base import Parameter
+    with pytest.raises(ValueError, match='kind'):
+        model_parameter_descriptor('m', Parameter('n', 1, '', 'd', kind='int'))
+
+
+def test_defaults_build_the_library_defaults(table, state):
+    assert state.active == 'magic_formula'
+    assert list(state.models) == list(MODEL_NAMES)
+    for name in MODEL_NAMES:
+        assert state.models[name].parameters == make_model(name).parameters
+    assert state.frame_id('rear_left') == 'rear_left'
+    assert state.load_timeout_ns == 100_000_000  # 0.1 s
+    assert state.speed == 15.0 and state.publish_all_models is False
+
+
+def test_update_builds_only_the_changed_model(table, state):
+    new = table.update(state, {'dugoff.mu0': 0.9, 'dugoff.cornering_stiffness': 30000.0,
+                               'model': 'dugoff'})
+    assert new.model.parameters['mu0'] == 0.9
+    assert new.model.parameters['cornering_stiffness'] == 30000.0
+    assert new.models['magic_formula'] is state.models['magic_formula']
+    assert new.models['dugoff'] is not state.models['dugoff']
+    assert state.active == 'magic_formula' and state.models['dugoff'].parameters['mu0'] == 0.83
+
+
+def test_a_bad_value_rejects_the_whole_change_and_names_it(table, state):
+    before = dict(state.values)
+    with pytest.raises(ValueError, match=r'dugoff\.cornering_stiffness'):
+        table.update(state, {'dugoff.mu0': 0.9, 'dugoff.cornering_stiffness': -1.0,
+                             'model': 'dugoff'})
+    assert dict(state.values) == before
+
+
+@pytest.mark.parametrize('changes, match', [
+    ({'model': 'pacejka96'}, 'valid models: ' + ', '.join(MODEL_NAMES)),
+    ({'speed': -1.0}, r'speed: .*\[0, inf\]'),
+    ({'load_timeout': math.nan}, 'load_timeout'),
+    ({'front_left.frame_id': ''}, 'front_left.frame_id'),
+    ({'magic_formula.coefficients': 'tabular'}, 'magic_formula.coefficients'),
+    ({'magic_formula.friction_scale': 0.0}, r'magic_formula\.friction_scale.*\(0, 3\]'),
+    ({'nonsense': 1.0}, 'unknown parameter'),
+])
+def test_rejections_say_what_is_wrong(table, state, changes, match):
+    with pytest.raises(ValueError, match=match):
+        table.update(state, changes)
+
+
+def test_string_parameters_are_generic(monkeypatch):
+    """A model with a free string parameter and a check across parameters works unchanged."""
+    from tire_force_node.models.base import Parameter, TireModel
+
+    class FileModel(TireModel):
+        NAME = 'file_model'
+        PARAMETERS = (Parameter('source', 'a.txt', '', 'data file name', kind='string'),
+                      Parameter('scale', 1.0, '', 'scale', minimum=0.0))
+
+        def _check_consistency(self):
+            if not self._params['source'].endswith('.txt'):
+                raise ValueError(f'source {self._params["source"]!r} is not a .txt file')
+
+    monkeypatch.setitem(MODEL_CLASSES, 'file_model', FileModel)
+    table = ParameterTable(DEFAULT_WHEELS)
+    declared = {name: descriptor for name, _, descriptor in table.declarations()}
+    assert 'a string' in declared['file_model.source'].description
+    state = table.build(table.defaults())
+    assert state.models['file_model'].parameters == {'source': 'a.txt', 'scale': 1.0}
+    new = table.update(state, {'file_model.source': 'b.txt', 'model': 'file_model'})
+    assert new.model.parameters['source'] == 'b.txt'
+    with pytest.raises(ValueError, match='file_model: source .b.csv. is not a .txt file'):
+        table.update(state, {'file_model.source': 'b.csv'})
+
+
+@pytest.mark.parametrize('wheels, match', [
+    ([], 'at least one'), (['fl', 'fl'], 'duplicate'), (['front left'], 'not a valid'),
+    (['model'], 'reserved'), (['dugoff'], 'reserved')])
+def test_bad_wheel_lists(wheels, match):
+    with pytest.raises(ValueError, match=match):
+        check_wheels(wheels)
+
+
+def test_frame_id_parameter_per_wheel():
+    table = ParameterTable(['left', 'right'])
+    assert table.defaults()[frame_id_name('left')] == 'left'
+    assert table.manages('right.frame_id') and not table.manages('front_left.frame_id')
+
+
+# Stale rule -----------------------------------------------------------------------------
+
+def test_fresh_load_by_header_stamps():
+    inputs = WheelInputs()
+    timeout = NS // 10  # 0.1 s
+    assert inputs.fresh_load(10 * NS, 0, timeout) is None  # no load yet
+    inputs.set_load(10 * NS - 50_000_000, 123, 4000.0)  # 9.95 s, 0.05 s before the slip
+    assert inputs.fresh_load(10 * NS, 999 * NS, timeout) == 4000.0  # arrival ignored
+    inputs.set_load(10 * NS - timeout, 0, 3000.0)  # exactly the timeout apart: fresh
+    assert inputs.fresh_load(10 * NS, 0, timeout) == 3000.0
+    inputs.set_load(10 * NS - timeout - 1, 0, 3000.0)  # 1 ns more: stale
+    assert inputs.fresh_load(10 * NS, 0, timeout) is None
+    inputs.set_load(10 * NS + 50_000_000, 0, 2000.0)  # a load stamped after the slip
+    assert inputs.fresh_load(10 * NS, 0, timeout) == 2000.0
+
+
+def test_fresh_load_by_arrival_when_a_stamp_is_zero():
+    inputs = WheelInputs()
+    inputs.set_load(0, 5 * NS, 4000.0)  # unstamped load, arrived at 5 s
+    assert inputs.fresh_load(7 * NS, 5 * NS + 80_000_000, NS // 10) == 4000.0
+    assert inputs.fresh_load(7 * NS, 5 * NS + 200_000_000, NS // 10) is None
+    inputs.set_load(3 * NS, 5 * NS, 4000.0)  # stamped load, unstamped slip
+    assert inputs.fresh_load(0, 5 * NS + 80_000_000, NS // 10) == 4000.0
+
+
+def test_speed_defaults_until_received():
+    inputs = WheelInputs()
+    assert inputs.speed_or(15.0) == 15.0
+    inputs.set_speed(1, 1, -20.0)
+    assert inputs.speed_or(15.0) == -20.0
+
+
+# Diagnostics ----------------------------------------------------------------------------
+
+def test_levels():
+    start = WheelCounters()
+    assert wheel_level(start, start) == (DiagnosticStatus.ERROR,
+                                         'no slip and no load input since start')
+    running = WheelCounters(slip=100, load=100, outputs=100)
+    assert wheel_level(running, start)[0] == DiagnosticStatus.OK
+    only_slip = WheelCounters(slip=200, load=100)
+    level, text = wheel_level(only_slip, running)
+    assert level == DiagnosticStatus.ERROR and text == 'no load input in the period'
+    bad = WheelCounters(slip=200, load=200, stale=3, rejected_slip=1, last_problem='x')
+    level, text = wheel_level(bad, running)
+    assert level == DiagnosticStatus.WARN
+    assert text == '3 stale, 1 rejected slip; last: x'
+    # Old problems do not keep a wheel in WARN.
+    assert wheel_level(WheelCounters(slip=300, load=300, stale=3, rejected_slip=1),
+                       bad)[0] == DiagnosticStatus.OK
+
+
+def test_status_values():
+    before = WheelCounters(slip=10, load=10)
+    now = WheelCounters(slip=210, load=110, velocity=0, outputs=205, stale=5,
+                        rejected_load=2, model_errors=1, airborne=4)
+    status = wheel_status('tire_force_node: fl', 'fl', 'fl_frame', 'dugoff', 'parameter speed',
+                          now, before, 2.0)
+    values = {kv.key: kv.value for kv in status.values}
+    assert status.name == 'tire_force_node: fl' and status.hardware_id == 'fl'
+    assert values['slip_rate_hz'] == '100.0'  # 200 messages in 2 s
+    assert values['load_rate_hz'] == '50.0'  # 100 messages in 2 s
+    assert values['rejected'] == '3'  # 2 loads + 1 model failure
+    assert (values['model'], values['frame_id'], values['outputs']) == ('dugoff', 'fl_frame',
+                                                                        '205')
+    assert values['airborne'] == '4' and values['stale'] == '5'
+
+
+def test_throttle():
+    throttle = Throttle(5.0)
+    assert throttle.ready('a', 0.0) == (True, 0)
+    assert throttle.ready('a', 1.0) == (False, 0)
+    assert throttle.ready('b', 1.0) == (True, 0)  # keys are independent
+    assert throttle.ready('a', 4.9) == (False, 0)
+    assert throttle.ready('a', 5.0) == (True, 2)  # two suppressed since the last one
+
+
+# Shipped files --------------------------------------------------------------------------
+
+def _flatten(tree, prefix=''):
+    for key, value in tree.items():
+        if isinstance(value, dict):
+            yield from _flatten(value, f'{prefix}{key}.')
+        else:
+            yield f'{prefix}{key}', value
+
+
+def test_config_file_has_every_parameter_at_its_default(table):
+    text = (ROOT / 'config' / 'tire_force_node.yaml').read_text()
+    params = yaml.safe_load(text)['/**']['ros__parameters']
+    values = dict(_flatten(params))
+    expected = dict(table.defaults(), use_sim_time=False)
+    assert set(values) == set(expected), (
+        'regenerate: python -m tire_force_node.config_file config/tire_force_node.yaml')
+    for name, default in expected.items():
+        assert values[name] == default and type(values[name]) is type(default), name
+    lines = text.splitlines()
+    for number, line in enumerate(lines):
+        stripped = line.strip()
+        if ':' in stripped and not stripped.startswith('#') and not stripped.endswith(':'):
+            assert lines[number - 1].strip().startswith('#'), f'no comment for: {line}'
+
+
+def test_config_file_is_what_the_generator_writes():
+    assert (ROOT / 'config' / 'tire_force_node.yaml').read_text() == config_file.render(), (
+        'regenerate: python -m tire_force_node.config_file config/tire_force_node.yaml')
+
+
+def test_yaml_scalars_keep_their_type():
+    assert config_file.scalar(1e-05) == '1.0e-05'
+    assert yaml.safe_load(config_file.scalar(1e-05)) == 1e-05
+    assert config_file.scalar(80000.0) == '80000.0'
+    assert config_file.scalar('true') == "'true'"  # a string, not a bool
+    assert config_file.scalar(['a', 'b']) == '[a, b]'
+    assert config_file.scalar(5) == '5' and config_file.scalar(False) == 'false'
+
+
+def _call_name(call):
+    return call.func.id if isinstance(call.func, ast.Name) else call.func.attr
+
+
+def test_launch_file_starts_the_console_script_with_the_config():
+    # No `launch` package is installable here: the file is checked by parsing it.
+    path = ROOT / 'launch' / 'tire_force_node.launch.py'
+    tree = ast.parse(path.read_text(), filename=str(path))
+    functions = {n.name for n in tree.body if isinstance(n, ast.FunctionDef)}
+    assert 'generate_launch_description' in functions
+    calls = [n for n in ast.walk(tree) if isinstance(n, ast.Call)]
+    (node,) = [c for c in calls if _call_name(c) == 'Node']
+    keywords = {k.arg: k.value for k in node.keywords}
+    constants = {n.targets[0].id: n.value.value for n in tree.body
+                 if isinstance(n, ast.Assign) and isinstance(n.value, ast.Constant)}
+
+    def literal(value):
+        return constants[value.id] if isinstance(value, ast.Name) else value.value
+    assert literal(keywords['package']) == 'tire_force_node'
+    scripts = {ep.name for ep in metadata.distribution('tire_force_node').entry_points
+               if ep.group == 'console_scripts'}
+    assert literal(keywords['executable']) in scripts
+    assert literal(keywords['name']) == 'tire_force_node'
+    first_parameter = keywords['parameters'].elts[0]
+    assert _call_name(first_parameter) == 'LaunchConfiguration'
+    argument = first_parameter.args[0].value
+    (declared,) = [c for c in calls if _call_name(c) == 'DeclareLaunchArgument'
+                   and c.args[0].value == argument]
+    default = {k.arg: k.value for k in declared.keywords}['default_value']
+    if isinstance(default, ast.Name):  # a local variable: take the value assigned to it
+        (default,) = [n.value for n in ast.walk(tree) if isinstance(n, ast.Assign)
+                      and getattr(n.targets[0], 'id', None) == default.id]
+    assert _call_name(default) == 'join'  # os.path.join(<share dir>, 'config', <file>)
+    assert _call_name(default.args[0]) == 'get_package_share_directory'
+    parts = [a.value for a in default.args[1:]]
+    assert ROOT.joinpath(*parts).is_file() and parts[0] == 'config'
+
+
+def test_share_directory_of_this_source_tree(monkeypatch):
+    monkeypatch.delenv('AMENT_PREFIX_PATH', raising=False)
+    assert share.share_directory() == ROOT
+    assert share.config_file() == ROOT / 'config' / 'tire_force_node.yaml'
+
+
+def test_share_directory_from_the_ament_index(monkeypatch, tmp_path):
+    (tmp_path / 'share/ament_index/resource_index/packages').mkdir(parents=True)
+    (tmp_path / 'share/ament_index/resource_index/packages/tire_force_node').touch()
+    (tmp_path / 'share/tire_force_node/config').mkdir(parents=True)
+    monkeypatch.setenv('AMENT_PREFIX_PATH', str(tmp_path))
+    assert share.share_directory() == tmp_path / 'share' / 'tire_force_node'

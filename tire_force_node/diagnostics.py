@@ -1,0 +1,117 @@
+"""
+Per-wheel counters of the node and their ``diagnostic_msgs/DiagnosticStatus`` report.
+
+Level of a wheel's status, judged over the last report period:
+
+* ERROR when no slip or no load message arrived in the period (no output is possible);
+* WARN when messages were stale, rejected, clamped or failed in the model;
+* OK otherwise.
+
+The values carry the input rates (Hz, over the period), the active model and the totals
+since start. Also here: the throttle that keeps repeated input warnings out of the log.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+from typing import Dict, List, Tuple
+
+from diagnostic_msgs.msg import DiagnosticStatus, KeyValue
+
+#: Counters whose growth in a period makes a wheel's status WARN.
+PROBLEM_COUNTERS = ('stale', 'rejected_slip', 'rejected_load', 'rejected_velocity',
+                    'model_errors', 'clamped')
+
+
+@dataclass
+class WheelCounters:
+    """Totals since start for one wheel: messages in, outputs, and every kind of problem."""
+
+    slip: int = 0
+    load: int = 0
+    velocity: int = 0
+    outputs: int = 0
+    stale: int = 0
+    rejected_slip: int = 0
+    rejected_load: int = 0
+    rejected_velocity: int = 0
+    model_errors: int = 0
+    clamped: int = 0
+    airborne: int = 0
+    last_problem: str = ''
+
+    @property
+    def rejected(self) -> int:
+        """Return the number of rejected input messages (any topic) and model failures."""
+        return (self.rejected_slip + self.rejected_load + self.rejected_velocity
+                + self.model_errors)
+
+    def snapshot(self) -> 'WheelCounters':
+        """Return a copy, to compare the next report with."""
+        return replace(self)
+
+
+def wheel_level(now: WheelCounters, before: WheelCounters) -> Tuple[bytes, str]:
+    """Return (level, message) of a wheel for the period between two snapshots."""
+    missing = [topic for topic in ('slip', 'load')
+               if getattr(now, topic) == getattr(before, topic)]
+    if missing:
+        since = 'since start' if all(getattr(now, t) == 0 for t in missing) else 'in the period'
+        return DiagnosticStatus.ERROR, f'no {" and no ".join(missing)} input {since}'
+    grown = [(name, getattr(now, name) - getattr(before, name)) for name in PROBLEM_COUNTERS]
+    grown = [(name, count) for name, count in grown if count]
+    if grown:
+        text = ', '.join(f'{count} {name.replace("_", " ")}' for name, count in grown)
+        return DiagnosticStatus.WARN, f'{text}; last: {now.last_problem}'
+    return DiagnosticStatus.OK, 'publishing forces'
+
+
+def wheel_status(name: str, wheel: str, frame_id: str, model: str, speed_source: str,
+                 now: WheelCounters, before: WheelCounters,
+                 period_s: float) -> DiagnosticStatus:
+    """
+    Return the status of one wheel for the period of ``period_s`` seconds.
+
+    :param name: status name, ``<node>: <wheel>``.
+    :param speed_source: where the wheel's speed comes from (topic or parameter).
+    :param now: counters now; ``before``: at the previous report.
+    """
+    level, message = wheel_level(now, before)
+
+    def rate(topic: str) -> str:
+        count = getattr(now, topic) - getattr(before, topic)
+        return f'{count / period_s:.1f}' if period_s > 0.0 else 'nan'
+
+    values: List[Tuple[str, str]] = [
+        ('model', model), ('frame_id', frame_id), ('speed_source', speed_source),
+        ('slip_rate_hz', rate('slip')), ('load_rate_hz', rate('load')),
+        ('velocity_rate_hz', rate('velocity')),
+        ('slip_messages', str(now.slip)), ('load_messages', str(now.load)),
+        ('velocity_messages', str(now.velocity)), ('outputs', str(now.outputs)),
+        ('stale', str(now.stale)), ('rejected', str(now.rejected)),
+        ('rejected_slip', str(now.rejected_slip)), ('rejected_load', str(now.rejected_load)),
+        ('rejected_velocity', str(now.rejected_velocity)),
+        ('model_errors', str(now.model_errors)), ('clamped', str(now.clamped)),
+        ('airborne', str(now.airborne)), ('last_problem', now.last_problem),
+    ]
+    return DiagnosticStatus(level=level, name=name, message=message, hardware_id=wheel,
+                            values=[KeyValue(key=k, value=v) for k, v in values])
+
+
+class Throttle:
+    """Let a message with a given key through at most once per ``period_s`` seconds."""
+
+    def __init__(self, period_s: float) -> None:
+        """Make a throttle with the given period, s."""
+        self.period_s = period_s
+        self._last: Dict[str, float] = {}
+        self._suppressed: Dict[str, int] = {}
+
+    def ready(self, key: str, now_s: float) -> Tuple[bool, int]:
+        """Return (whether to log now, how many were suppressed since the last log)."""
+        last = self._last.get(key)
+        if last is not None and now_s - last < self.period_s:
+            self._suppressed[key] = self._suppressed.get(key, 0) + 1
+            return False, 0
+        self._last[key] = now_s
+        return True, self._suppressed.pop(key, 0)
