@@ -9,6 +9,9 @@ import pytest
 from tire_force_node.models import make_model, MAX_SLIP_ANGLE, MODEL_NAMES, TireModel
 
 ALL = list(MODEL_NAMES)
+# A .tir tyre (mf61) has ply steer and conicity, so its Fy is not odd in alpha; its symmetry
+# is the LEFT/RIGHT mirror, asserted in test_mf61_model.py.
+SYMMETRIC = [name for name in ALL if name != 'mf61']
 
 
 def test_model_names():
@@ -30,7 +33,7 @@ def test_aligning_torque_sign_at_small_slip_angle():
     assert mz > 0.0
 
 
-@pytest.mark.parametrize('name', ALL)
+@pytest.mark.parametrize('name', SYMMETRIC)
 def test_odd_in_slip_angle(name):
     model = make_model(name)
     kappa = np.linspace(-1.0, 1.0, 11)[:, None]

@@ -1,0 +1,170 @@
+"""
+The ``mf61`` tire model: Magic Formula 6.1/6.2 from a TYDEX ``.tir`` property file.
+
+>>> from tire_force_node.models import make_model
+>>> model = make_model('mf61', tir_file='car_205_60R15.tir', friction_scale=0.8)
+>>> fx, fy, mz = model.forces(0.05, 0.02, 4000.0, speed=20.0)
+>>> full = model.outputs(0.05, 0.02, 4000.0, speed=20.0)   # Fx, Fy, Fz, Mx, My, Mz
+
+The file is parsed once, when the model object is built; a bad file raises
+:class:`~tire_force_node.models.mf61.tir_file.TirFileError` (a ``ValueError``) naming the
+file, line and key.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any, Dict, NamedTuple, Tuple
+
+import numpy as np
+
+from tire_force_node.models.base import (ArrayLike, Inputs, MAX_SLIP_ANGLE, MIN_SLIP_RATIO,
+                                         Parameter, TireModel)
+from tire_force_node.models.mf61.coefficients import Coefficients, load_coefficients
+from tire_force_node.models.mf61.equations import evaluate, Outputs, Settings
+
+#: Folder of the ``.tir`` files shipped with the package.
+DATA_DIR = Path(__file__).resolve().parents[2] / 'data'
+#: The shipped passenger-car file used by default.
+DEFAULT_TIR_FILE = 'car_205_60R15.tir'
+
+
+class FullResult(NamedTuple):
+    """All outputs in the wheel frame: forces Fx, Fy, Fz in N, moments Mx, My, Mz in N*m."""
+
+    fx: np.ndarray
+    fy: np.ndarray
+    fz: np.ndarray
+    mx: np.ndarray
+    my: np.ndarray
+    mz: np.ndarray
+
+
+def resolve_tir_path(name: str) -> Path:
+    """
+    Return the file a ``tir_file`` value means.
+
+    A bare file name (no folder part) of a shipped file means that file in
+    :data:`DATA_DIR`; anything else is a path, absolute or relative to the current folder
+    (write ``./name.tir`` for a local file named like a shipped one).
+    """
+    path = Path(name).expanduser()
+    if path.name == name and (DATA_DIR / name).is_file():
+        return DATA_DIR / name
+    return path
+
+
+def shipped_tir_files() -> Tuple[str, ...]:
+    """Return the names of the ``.tir`` files shipped in :data:`DATA_DIR`."""
+    return tuple(sorted(p.name for p in DATA_DIR.glob('*.tir')))
+
+
+class MF61(TireModel):
+    """Magic Formula 6.1/6.2 (FITTYP 61, 62) evaluated from a ``.tir`` property file."""
+
+    NAME = 'mf61'
+    DESCRIPTION = 'Pacejka Magic Formula 6.1/6.2 from a TYDEX .tir property file'
+    PARAMETERS = (
+        Parameter('tir_file', DEFAULT_TIR_FILE, '',
+                  'Tyre property file (.tir, FITTYP 61 or 62): the name of a shipped file '
+                  '(car_205_60R15.tir, van_185_80R14.tir) or a path', kind='string'),
+        Parameter('pressure', 0.0, 'Pa',
+                  'Inflation pressure, Pa; 0 uses the INFLPRES of the file. Must lie in '
+                  'its [PRESMIN, PRESMAX]', minimum=0.0, maximum=1.0e8),
+        Parameter('friction_scale', 1.0, '',
+                  'Road friction scale: multiplies LMUX and LMUY of the file (peak '
+                  'friction), keeps the slip stiffness', minimum=0.0, maximum=3.0,
+                  minimum_inclusive=False),
+        Parameter('tyre_side', 'file', '',
+                  'Side the tyre is mounted on: file (as measured, TYRESIDE), left or right; '
+                  'a side other than TYRESIDE mirrors the tyre', kind='string',
+                  choices=('file', 'left', 'right')),
+    )
+
+    def _check_consistency(self) -> None:
+        """Parse the file once; check the pressure against the file's range."""
+        path = resolve_tir_path(str(self._params['tir_file']))
+        self._coefficients = load_coefficients(path)
+        c = self._coefficients
+        pressure = float(self._params['pressure']) or c['INFLPRES']
+        if not c['PRESMIN'] <= pressure <= c['PRESMAX']:
+            raise ValueError(f'pressure must be in [{c["PRESMIN"]:g}, {c["PRESMAX"]:g}] Pa '
+                             f'(PRESMIN, PRESMAX of {c.path}), got {pressure:g} Pa')
+        side = str(self._params['tyre_side']).upper()
+        self._settings = Settings(pressure=pressure,
+                                  friction_scale=float(self._params['friction_scale']),
+                                  mirror=side != 'FILE' and side != c.tyre_side)
+
+    @property
+    def coefficients(self) -> Coefficients:
+        """Return what was read from the file: SI values, version, side, parsed text."""
+        return self._coefficients
+
+    @property
+    def settings(self) -> Settings:
+        """Return the resolved pressure, friction scale and mirroring."""
+        return self._settings
+
+    def _evaluate(self, inputs: Inputs) -> Tuple[np.ndarray, np.ndarray, np.ndarray]:
+        out = self._outputs(inputs)
+        return out.fx, out.fy, out.mz
+
+    def _outputs(self, inputs: Inputs) -> Outputs:
+        return evaluate(self._coefficients, inputs.slip_ratio, inputs.slip_angle,
+                        inputs.camber, inputs.normal_load, inputs.speed, self._settings)
+
+    def outputs(self, slip_ratio: ArrayLike, slip_angle: ArrayLike, normal_load: ArrayLike,
+                speed: ArrayLike = 15.0, camber: ArrayLike = 0.0) -> FullResult:
+        """
+        Evaluate every output: Fx, Fy, Fz (N) and Mx, My, Mz (N*m).
+
+        Same arguments, clamping and broadcasting as :meth:`forces`, whose Fx, Fy, Mz
+        these are. Fz is the given load (0 where Fz <= 0, where every output is 0).
+        Mx is the overturning moment, My the rolling resistance moment (negative for
+        forward rolling: it opposes the wheel's spin about +y).
+        """
+        kappa, alpha, fz, u, gamma = np.broadcast_arrays(
+            *(np.asarray(v, dtype=float) for v in
+              (slip_ratio, slip_angle, normal_load, speed, camber)))
+        loaded = fz > 0.0
+        out = self._outputs(Inputs(
+            slip_ratio=np.maximum(kappa, MIN_SLIP_RATIO),
+            slip_angle=np.clip(alpha, -MAX_SLIP_ANGLE, MAX_SLIP_ANGLE),
+            normal_load=np.where(loaded, fz, 1.0),
+            speed=np.abs(u),
+            camber=np.array(gamma, dtype=float),
+        ))
+        return FullResult(*(np.where(loaded, v, 0.0) for v in
+                            (out.fx, out.fy, fz, out.mx, out.my, out.mz)))
+
+    def clamp_counts(self, slip_ratio: ArrayLike, slip_angle: ArrayLike,
+                     normal_load: ArrayLike, speed: ArrayLike = 15.0,
+                     camber: ArrayLike = 0.0) -> Dict[str, int]:
+        """
+        Count the samples clamped, per input, by the common limits and the file's ranges.
+
+        ``slip_ratio``: outside [max(-1, KPUMIN), KPUMAX]; ``slip_angle``: beyond
+        +-MAX_SLIP_ANGLE or outside [ALPMIN, ALPMAX]; ``camber``: outside [CAMMIN, CAMMAX];
+        ``normal_load``: loaded samples (Fz > 0) outside [FZMIN, FZMAX]. The ranges are
+        those of the mounted tyre (mirrored when ``tyre_side`` mirrors it).
+        """
+        c = self._coefficients
+        side = -1.0 if self._settings.mirror else 1.0
+        kappa, alpha, fz, _, gamma = np.broadcast_arrays(
+            *(np.asarray(v, dtype=float) for v in
+              (slip_ratio, slip_angle, normal_load, speed, camber)))
+        alpha_file = side * alpha
+        gamma_file = side * gamma
+        loaded = fz > 0.0
+        return {
+            'slip_ratio': _count((kappa < max(MIN_SLIP_RATIO, c['KPUMIN']))
+                                 | (kappa > c['KPUMAX'])),
+            'slip_angle': _count((np.abs(alpha) > MAX_SLIP_ANGLE)
+                                 | (alpha_file < c['ALPMIN']) | (alpha_file > c['ALPMAX'])),
+            'camber': _count((gamma_file < c['CAMMIN']) | (gamma_file > c['CAMMAX'])),
+            'normal_load': _count(loaded & ((fz < c['FZMIN']) | (fz > c['FZMAX']))),
+        }
+
+
+def _count(mask: Any) -> int:
+    return int(np.count_nonzero(mask))
