@@ -42,6 +42,8 @@ setup(
     entry_points={
         'console_scripts': [
             'tire_force_paper = tire_force_node.paper_report:main',
+            'tire_force_fit = tire_force_node.fitting.cli:main',
+            'tire_force_node = tire_force_node.node:main',
         ],
     },
 )

@@ -1,0 +1,344 @@
+"""
+The tire-force node: per-wheel slip and load in, ``WrenchStamped`` tire forces out.
+
+For each wheel W of the parameter ``wheels``, relative to the node's namespace:
+
+* in ``W/slip`` (``geometry_msgs/Vector3Stamped``): x = slip ratio, y = slip angle (rad),
+  z = camber (rad);
+* in ``W/load`` (``geometry_msgs/WrenchStamped``): wrench.force.z = normal load Fz (N);
+* in ``W/velocity`` (``geometry_msgs/TwistStamped``, optional): twist.linear.x = wheel-plane
+  speed (m/s); the parameter ``speed`` until one arrives;
+* out ``W/force`` (``geometry_msgs/WrenchStamped``): one message per accepted slip message
+  with a fresh load, stamped with the slip's stamp, frame ``W.frame_id``, force (Fx, Fy, Fz)
+  in N and torque (0, 0, Mz) in N*m; with ``publish_all_models`` also ``W/force/<model>``.
+
+``/diagnostics`` gets one status per wheel at 1 Hz. The node knows no model's equations: it
+is generic over :data:`tire_force_node.models.MODEL_CLASSES` (see
+:mod:`tire_force_node.ros_parameters`). Parameter sets are validated as a whole in the
+on-set callback, which builds the new immutable :class:`NodeState`; it replaces the old one
+in the post-set callback, once rclpy has accepted the set. Messages and parameter services
+run in one SingleThreadedExecutor, so a message sees either the old or the new state.
+"""
+
+from __future__ import annotations
+
+from functools import partial
+import math
+import signal
+import time
+from typing import Any, Dict, List, Optional, Sequence, Tuple
+
+from builtin_interfaces.msg import Time
+from diagnostic_msgs.msg import DiagnosticArray
+from geometry_msgs.msg import TwistStamped, Vector3, Vector3Stamped, Wrench, WrenchStamped
+from rcl_interfaces.msg import SetParametersResult
+import rclpy
+from rclpy.exceptions import ParameterException
+from rclpy.executors import SingleThreadedExecutor
+from rclpy.node import Node
+from rclpy.parameter import Parameter
+from rclpy.publisher import Publisher
+from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+from rclpy.signals import SignalHandlerOptions
+from std_msgs.msg import Header
+
+from tire_force_node import conversion
+from tire_force_node.diagnostics import Throttle, wheel_status, WheelCounters
+from tire_force_node.models import TireModel
+from tire_force_node.ros_parameters import (check_wheels, NodeState, ParameterTable,
+                                            setting_descriptor, SETTINGS)
+from tire_force_node.wheel_inputs import WheelInputs
+
+NODE_NAME = 'tire_force_node'
+DIAGNOSTICS_PERIOD_S = 1.0
+#: Shortest time between two log lines about the same problem of the same wheel, s.
+LOG_THROTTLE_S = 5.0
+#: spin_once timeout, s: how long a stop signal may wait for the loop to notice it.
+SPIN_TIMEOUT_S = 0.1
+MESSAGES = conversion.MessageClasses(time=Time, header=Header, vector3=Vector3,
+                                     wrench=Wrench, wrench_stamped=WrenchStamped)
+_RELIABILITY = {'reliable': ReliabilityPolicy.RELIABLE,
+                'best_effort': ReliabilityPolicy.BEST_EFFORT}
+
+
+def qos_profile(reliability: str, depth: int) -> QoSProfile:
+    """Return a keep-last, volatile profile; best_effort with depth 5 is sensor data."""
+    return QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=depth,
+                      reliability=_RELIABILITY[reliability],
+                      durability=DurabilityPolicy.VOLATILE)
+
+
+class Wheel:
+    """One wheel's topics, latest inputs and counters."""
+
+    def __init__(self, name: str) -> None:
+        """Make the state of wheel ``name``; the node attaches its publishers."""
+        self.name = name
+        self.inputs = WheelInputs()
+        self.counters = WheelCounters()
+        self.reported = WheelCounters()
+        self.force: Optional[Publisher] = None
+        self.per_model: Dict[str, Publisher] = {}
+
+
+class TireForceNode(Node):
+    """Compute per-wheel tire forces with the model chosen by the ``model`` parameter."""
+
+    def __init__(self, node_name: str = NODE_NAME, **kwargs: Any) -> None:
+        """
+        Declare the parameters, build every model and create the topics.
+
+        Raises ``ValueError`` or an rclpy ``ParameterException`` when a parameter given at
+        start (params file, ``-p``) is invalid; the text names the parameter.
+        """
+        super().__init__(node_name, **kwargs)
+        self._declaring = True
+        self._table: Optional[ParameterTable] = None
+        self._pending: Optional[Tuple[Dict[str, Any], NodeState]] = None
+        self._throttle = Throttle(LOG_THROTTLE_S)
+        # Registered before any declaration, so values from a params file are validated.
+        self.add_on_set_parameters_callback(self._validate_parameters)
+        self.add_post_set_parameters_callback(self._apply_parameters)
+        wheels = self.declare_parameter('wheels', SETTINGS['wheels'].default,
+                                        setting_descriptor(SETTINGS['wheels'])).value
+        self._table = ParameterTable(wheels)
+        self.declare_parameters('', [d for d in self._table.declarations()
+                                     if d[0] != 'wheels'])
+        values = {name: self.get_parameter(name).value for name in self._table.defaults()}
+        self._state = self._table.build(values)
+        self._declaring = False
+
+        self._clock = self.get_clock()
+        input_qos = qos_profile(values['input_reliability'], values['input_depth'])
+        self._output_qos = qos_profile(values['output_reliability'], values['output_depth'])
+        self._wheels: List[Wheel] = []
+        for name in self._table.wheels:
+            wheel = Wheel(name)
+            wheel.force = self.create_publisher(WrenchStamped, f'{name}/force',
+                                                self._output_qos)
+            # Loads before slips: when both are queued the executor takes the load first.
+            self.create_subscription(WrenchStamped, f'{name}/load',
+                                     partial(self._on_load, wheel), input_qos)
+            self.create_subscription(TwistStamped, f'{name}/velocity',
+                                     partial(self._on_velocity, wheel), input_qos)
+            self.create_subscription(Vector3Stamped, f'{name}/slip',
+                                     partial(self._on_slip, wheel), input_qos)
+            self._wheels.append(wheel)
+        self._sync_model_publishers()
+        self._diagnostics = self.create_publisher(DiagnosticArray, '/diagnostics', 10)
+        self._reported_at = self._clock.now().nanoseconds
+        self.create_timer(DIAGNOSTICS_PERIOD_S, self._publish_diagnostics)
+        self.get_logger().info(
+            f'model {self._state.active}, wheels {", ".join(self._table.wheels)}')
+
+    @property
+    def state(self) -> NodeState:
+        """Return the parameter state messages are computed with now."""
+        return self._state
+
+    # Parameters -------------------------------------------------------------------------
+
+    def _validate_parameters(self, parameters: List[Parameter]) -> SetParametersResult:
+        """On-set callback: check a set as a whole and prepare its new state."""
+        try:
+            if self._declaring:
+                # One value at a time while declaring; the full build follows.
+                for parameter in parameters:
+                    if parameter.name == 'wheels':
+                        check_wheels(parameter.value)
+                    elif self._table is not None and self._table.manages(parameter.name):
+                        self._table.check_value(parameter.name, parameter.value)
+                return SetParametersResult(successful=True)
+            changes = {p.name: p.value for p in parameters if self._table.manages(p.name)}
+            if changes:
+                self._pending = (changes, self._table.update(self._state, changes))
+            return SetParametersResult(successful=True)
+        except ValueError as error:
+            self._restore_time_source(parameters)
+            return SetParametersResult(successful=False, reason=str(error))
+
+    def _restore_time_source(self, parameters: List[Parameter]) -> None:
+        # rclpy's TimeSource applies use_sim_time in its own on-set callback, which runs
+        # before this one; undo that when this callback rejects the set it came in.
+        if not self._declaring and any(p.name == 'use_sim_time' for p in parameters):
+            self._time_source.ros_time_is_active = self.get_parameter('use_sim_time').value
+
+    def _apply_parameters(self, parameters: List[Parameter]) -> None:
+        """Post-set callback: the set was accepted; swap in the state built for it."""
+        if self._declaring:
+            return
+        changes = {p.name: p.value for p in parameters if self._table.manages(p.name)}
+        if not changes:
+            return
+        pending, self._pending = self._pending, None
+        if pending is None or pending[0] != changes:
+            # Not prepared by the on-set callback for this very set: build it now.
+            pending = (changes, self._table.update(self._state, changes))
+        old, self._state = self._state, pending[1]
+        if old.active != self._state.active:
+            self.get_logger().info(f'model: {old.active} -> {self._state.active}')
+        if old.publish_all_models != self._state.publish_all_models:
+            self._sync_model_publishers()
+
+    def _sync_model_publishers(self) -> None:
+        """Create or remove the ``W/force/<model>`` publishers after publish_all_models."""
+        for wheel in self._wheels:
+            if self._state.publish_all_models and not wheel.per_model:
+                wheel.per_model = {
+                    model: self.create_publisher(WrenchStamped, f'{wheel.name}/force/{model}',
+                                                 self._output_qos)
+                    for model in self._state.models}
+            elif not self._state.publish_all_models:
+                for publisher in wheel.per_model.values():
+                    self.destroy_publisher(publisher)
+                wheel.per_model = {}
+
+    # Inputs -----------------------------------------------------------------------------
+
+    def _on_load(self, wheel: Wheel, msg: WrenchStamped) -> None:
+        wheel.counters.load += 1
+        try:
+            stamp, normal_load = conversion.load_from_msg(msg)
+        except conversion.InputError as error:
+            self._problem(wheel, 'rejected_load', f'{wheel.name}/load rejected: {error}')
+            return
+        wheel.inputs.set_load(stamp, self._clock.now().nanoseconds, normal_load)
+
+    def _on_velocity(self, wheel: Wheel, msg: TwistStamped) -> None:
+        wheel.counters.velocity += 1
+        try:
+            stamp, speed = conversion.speed_from_msg(msg)
+        except conversion.InputError as error:
+            self._problem(wheel, 'rejected_velocity',
+                          f'{wheel.name}/velocity rejected: {error}')
+            return
+        wheel.inputs.set_speed(stamp, self._clock.now().nanoseconds, speed)
+
+    def _on_slip(self, wheel: Wheel, msg: Vector3Stamped) -> None:
+        counters = wheel.counters
+        counters.slip += 1
+        try:
+            slip = conversion.slip_from_msg(msg)
+        except conversion.InputError as error:
+            self._problem(wheel, 'rejected_slip', f'{wheel.name}/slip rejected: {error}')
+            return
+        state = self._state
+        normal_load = wheel.inputs.fresh_load(slip.stamp_ns, self._clock.now().nanoseconds,
+                                              state.load_timeout_ns)
+        if normal_load is None:
+            self._problem(wheel, 'stale', f'{wheel.name}/slip at {_stamp_text(slip.stamp_ns)} '
+                          f'has no {wheel.name}/load within load_timeout '
+                          f'{state.values["load_timeout"]:g} s: no output')
+            return
+        if normal_load <= 0.0:
+            counters.airborne += 1
+        speed = wheel.inputs.speed_or(state.speed)
+        frame_id = state.frame_id(wheel.name)
+        forces = self._forces(wheel, state.model, slip, normal_load, speed)
+        if forces is None:
+            return
+        clamped = state.model.clamp_counts(slip.slip_ratio, slip.slip_angle, normal_load,
+                                           speed, slip.camber)
+        if any(clamped.values()):
+            names = ', '.join(name for name, count in clamped.items() if count)
+            self._problem(wheel, 'clamped', f'{wheel.name}/slip at '
+                          f'{_stamp_text(slip.stamp_ns)}: {names} clamped to the model range')
+        fz = conversion.published_load(normal_load)
+        wheel.force.publish(conversion.build_wrench_stamped(
+            MESSAGES, slip.stamp_ns, frame_id, forces[0], forces[1], fz, forces[2]))
+        counters.outputs += 1
+        for model, publisher in wheel.per_model.items():
+            other = self._forces(wheel, state.models[model], slip, normal_load, speed)
+            if other is not None:
+                publisher.publish(conversion.build_wrench_stamped(
+                    MESSAGES, slip.stamp_ns, frame_id, other[0], other[1], fz, other[2]))
+
+    def _forces(self, wheel: Wheel, model: TireModel, slip: conversion.SlipInput,
+                normal_load: float, speed: float) -> Optional[Tuple[float, float, float]]:
+        """Return finite (Fx, Fy, Mz) of ``model``, or count a model error and None."""
+        try:
+            fx, fy, mz = model.forces(slip.slip_ratio, slip.slip_angle, normal_load, speed,
+                                      slip.camber)
+            forces = (float(fx), float(fy), float(mz))
+        except Exception as error:  # a failing model must not stop the node
+            reason = f'{type(error).__name__}: {error}'
+        else:
+            if all(math.isfinite(v) for v in forces):
+                return forces
+            reason = f'non-finite result {forces}'
+        self._problem(wheel, 'model_errors', f'{wheel.name}: model {model.NAME} failed at '
+                      f'{_stamp_text(slip.stamp_ns)} ({reason}): no output')
+        return None
+
+    def _problem(self, wheel: Wheel, counter: str, text: str) -> None:
+        """Count a problem of ``wheel`` under ``counter`` and log it, throttled."""
+        setattr(wheel.counters, counter, getattr(wheel.counters, counter) + 1)
+        wheel.counters.last_problem = text
+        log, suppressed = self._throttle.ready(f'{wheel.name}/{counter}', time.monotonic())
+        if log:
+            more = f' ({suppressed} more since the last report)' if suppressed else ''
+            self.get_logger().warning(text + more)
+
+    # Diagnostics ------------------------------------------------------------------------
+
+    def _publish_diagnostics(self) -> None:
+        now = self._clock.now()
+        period_s = (now.nanoseconds - self._reported_at) / 1e9
+        self._reported_at = now.nanoseconds
+        state = self._state
+        node_name = self.get_fully_qualified_name().lstrip('/')
+        array = DiagnosticArray()
+        array.header.stamp = now.to_msg()
+        for wheel in self._wheels:
+            speed_source = (f'{wheel.name}/velocity' if wheel.inputs.speed is not None
+                            else 'parameter speed')
+            array.status.append(wheel_status(
+                f'{node_name}: {wheel.name}', wheel.name, state.frame_id(wheel.name),
+                state.active, speed_source, wheel.counters, wheel.reported, period_s))
+            wheel.reported = wheel.counters.snapshot()
+        self._diagnostics.publish(array)
+
+    def counters(self, wheel: str) -> WheelCounters:
+        """Return a copy of the counters of ``wheel`` (for tests and tools)."""
+        return next(w for w in self._wheels if w.name == wheel).counters.snapshot()
+
+
+def _stamp_text(stamp_ns: int) -> str:
+    sec, nanosec = conversion.stamp_fields(stamp_ns)
+    return f'stamp {sec}.{nanosec:09d}'
+
+
+def run(node: Node, stop_requested: List[int]) -> None:
+    """Spin ``node`` in a SingleThreadedExecutor until a signal lands in ``stop_requested``."""
+    executor = SingleThreadedExecutor()
+    executor.add_node(node)
+    try:
+        # spin_once with a timeout rather than spin(): the loop sees the stop request
+        # within SPIN_TIMEOUT_S, and a plain spin can hang in these wheels.
+        while not stop_requested and rclpy.ok():
+            executor.spin_once(timeout_sec=SPIN_TIMEOUT_S)
+    finally:
+        executor.remove_node(node)
+
+
+def main(args: Optional[Sequence[str]] = None) -> int:
+    """Run the node until SIGINT or SIGTERM; return the exit status (1: bad parameters)."""
+    rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
+    stop_requested: List[int] = []
+    previous = {sig: signal.signal(sig, lambda signum, _frame: stop_requested.append(signum))
+                for sig in (signal.SIGINT, signal.SIGTERM)}
+    node = None
+    try:
+        try:
+            node = TireForceNode()
+        except (ValueError, ParameterException) as error:
+            rclpy.logging.get_logger(NODE_NAME).fatal(f'invalid parameters: {error}')
+            return 1
+        run(node, stop_requested)
+        return 0
+    finally:
+        if node is not None:
+            node.destroy_node()
+        rclpy.try_shutdown()
+        for sig, handler in previous.items():
+            signal.signal(sig, handler)
