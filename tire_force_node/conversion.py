@@ -37,6 +37,10 @@ class MessageClasses:
     vector3: Any
     wrench: Any
     wrench_stamped: Any
+    #: Needed only to build inputs (the bag tools' synthetic bags); None elsewhere.
+    vector3_stamped: Any = None
+    twist: Any = None
+    twist_stamped: Any = None
 
 
 @dataclass(frozen=True)
@@ -106,3 +110,31 @@ def build_wrench_stamped(classes: MessageClasses, stamp: int, frame_id: str, fx:
         header=classes.header(stamp=classes.time(sec=sec, nanosec=nanosec), frame_id=frame_id),
         wrench=classes.wrench(force=classes.vector3(x=float(fx), y=float(fy), z=float(fz)),
                               torque=classes.vector3(x=0.0, y=0.0, z=float(mz))))
+
+
+def _header(classes: MessageClasses, stamp: int, frame_id: str) -> Any:
+    sec, nanosec = stamp_fields(stamp)
+    return classes.header(stamp=classes.time(sec=sec, nanosec=nanosec), frame_id=frame_id)
+
+
+def build_slip_msg(classes: MessageClasses, stamp: int, frame_id: str, slip_ratio: float,
+                   slip_angle: float, camber: float) -> Any:
+    """Build a ``Vector3Stamped`` slip input: (slip ratio, slip angle rad, camber rad)."""
+    return classes.vector3_stamped(
+        header=_header(classes, stamp, frame_id),
+        vector=classes.vector3(x=float(slip_ratio), y=float(slip_angle), z=float(camber)))
+
+
+def build_load_msg(classes: MessageClasses, stamp: int, frame_id: str,
+                   normal_load: float) -> Any:
+    """Build a ``WrenchStamped`` load input: wrench.force.z = normal load Fz in N."""
+    return build_wrench_stamped(classes, stamp, frame_id, 0.0, 0.0, normal_load, 0.0)
+
+
+def build_speed_msg(classes: MessageClasses, stamp: int, frame_id: str, speed: float) -> Any:
+    """Build a ``TwistStamped`` velocity input: twist.linear.x = wheel-plane speed in m/s."""
+    zero = classes.vector3(x=0.0, y=0.0, z=0.0)
+    return classes.twist_stamped(
+        header=_header(classes, stamp, frame_id),
+        twist=classes.twist(linear=classes.vector3(x=float(speed), y=0.0, z=0.0),
+                            angular=zero))

@@ -1,0 +1,43 @@
+"""Errors and warnings of the bag tools: one line each, naming the file and the topic."""
+
+from __future__ import annotations
+
+import sys
+from typing import Optional, TextIO
+
+from tire_force_node.atomic_write import PathLike
+
+
+def where(path: PathLike, topic: Optional[str] = None) -> str:
+    """Return ``'FILE'`` or ``'FILE: topic TOPIC'``, the prefix of every bag message."""
+    return f'{path}: topic {topic}' if topic else f'{path}'
+
+
+class BagError(Exception):
+    """A bag that cannot be used: missing, not a bag, corrupted, wrong topics or types."""
+
+    def __init__(self, path: PathLike, message: str, topic: Optional[str] = None) -> None:
+        """Build the error for ``path`` (and ``topic``); ``message`` says what is wrong."""
+        self.path = path
+        self.topic = topic
+        super().__init__(f'{where(path, topic)}: {_one_line(message)}')
+
+
+class ToolError(Exception):
+    """A bad command line or a failure that is not about one bag; the text says why."""
+
+
+def _one_line(text: str) -> str:
+    """Return ``text`` on one line (library messages sometimes span several)."""
+    return ' '.join(str(text).split())
+
+
+def warn(tool: str, message: str, stream: Optional[TextIO] = None) -> None:
+    """Print ``tool: warning: message`` on one line to stderr."""
+    print(f'{tool}: warning: {_one_line(message)}', file=stream or sys.stderr)
+
+
+def fail(tool: str, error: BaseException, stream: Optional[TextIO] = None) -> int:
+    """Print ``tool: error: message`` on one line to stderr; return the exit code 1."""
+    print(f'{tool}: error: {_one_line(str(error))}', file=stream or sys.stderr)
+    return 1

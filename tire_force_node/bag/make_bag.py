@@ -1,0 +1,156 @@
+"""
+``tire_force_make_bag``: write a synthetic bag with the node's input topics.
+
+For each wheel W: ``W/slip`` (Vector3Stamped), ``W/load`` (WrenchStamped), optionally
+``W/velocity`` (TwistStamped) and, with ``--measured MODEL``, ``W/measured_force``
+(WrenchStamped: that model's forces plus Gaussian noise on Fx and Fy, the ground truth of a
+comparison). Every message of one instant has the same header stamp and log time, and the
+frame id of its wheel.
+"""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+import sys
+from typing import List, Optional, Sequence
+
+import numpy as np
+from tire_force_node import conversion
+from tire_force_node.bag import scenarios, topics
+from tire_force_node.bag.errors import fail, ToolError
+from tire_force_node.bag.progress import progress
+from tire_force_node.bag.store import (atomic_directory, BagWriter, check_output_dir,
+                                       MESSAGES, serialize, STORAGES)
+from tire_force_node.models import make_model, MODEL_NAMES
+
+TOOL = 'tire_force_make_bag'
+
+
+def measured_forces(series: scenarios.WheelSeries, model_name: str, noise: float,
+                    rng: np.random.Generator) -> np.ndarray:
+    """Return an N x 4 array (Fx, Fy, Fz, Mz): ``model_name``'s forces plus noise on Fx, Fy."""
+    model = make_model(model_name)
+    fx, fy, mz = model.forces(series.slip_ratio, series.slip_angle, series.normal_load,
+                              series.speed, series.camber)
+    fz = np.maximum(series.normal_load, 0.0)
+    noisy = np.column_stack([fx, fy, fz, mz])
+    noisy[:, :2] += rng.normal(0.0, noise, (fx.size, 2)) if noise > 0 else 0.0
+    return noisy
+
+
+def write_bag(out: Path, wheel_series: Sequence[scenarios.WheelSeries], storage: str,
+              namespace: str = '', velocity: bool = True, measured: Optional[str] = None,
+              noise: float = 0.0, seed: int = 0) -> int:
+    """Write the bag ``out`` (which must not exist) and return its number of messages."""
+    kinds = ['load'] + (['velocity'] if velocity else []) + ['slip']
+    if measured:
+        kinds.append('measured_force')
+    rng = np.random.default_rng(seed + 1)
+    truth = {s.wheel: measured_forces(s, measured, noise, rng) for s in wheel_series} \
+        if measured else {}
+    total = sum(s.stamp.size for s in wheel_series) * len(kinds)
+    with BagWriter(out, storage) as bag, progress(total, f'writing {out.name}') as bar:
+        for series in wheel_series:
+            for kind in kinds:
+                bag.add_topic(topics.wheel_topic(namespace, series.wheel, kind),
+                              topics.TOPIC_TYPES[kind])
+        for index in range(wheel_series[0].stamp.size):
+            for series in wheel_series:
+                stamp = int(series.stamp[index])
+                for kind in kinds:
+                    message = _message(kind, series, index, truth.get(series.wheel))
+                    bag.write(topics.wheel_topic(namespace, series.wheel, kind), stamp,
+                              serialize(message))
+            bar.update(len(kinds) * len(wheel_series))
+    return total
+
+
+def _message(kind: str, series: scenarios.WheelSeries, index: int,
+             truth: Optional[np.ndarray]) -> object:
+    """Build one message of ``kind`` for sample ``index`` with the shared conversion."""
+    stamp, frame = int(series.stamp[index]), series.wheel
+    if kind == 'slip':
+        return conversion.build_slip_msg(MESSAGES, stamp, frame, series.slip_ratio[index],
+                                         series.slip_angle[index], series.camber[index])
+    if kind == 'load':
+        return conversion.build_load_msg(MESSAGES, stamp, frame, series.normal_load[index])
+    if kind == 'velocity':
+        return conversion.build_speed_msg(MESSAGES, stamp, frame, series.speed[index])
+    fx, fy, fz, mz = truth[index]
+    return conversion.build_wrench_stamped(MESSAGES, stamp, frame, fx, fy, fz, mz)
+
+
+def parse_args(argv: Optional[Sequence[str]]) -> argparse.Namespace:
+    """Parse the command line."""
+    parser = argparse.ArgumentParser(prog=TOOL, description=__doc__.strip().split('\n')[0]
+                                     .split(': ', 1)[1])
+    parser.add_argument('out', type=Path, help='bag directory to write (must not exist, '
+                        'unless --overwrite)')
+    parser.add_argument('--scenario', choices=sorted(scenarios.SCENARIOS), default='drive',
+                        help="paper: the paper's sweeps at 4000/6000/8000 N; drive: "
+                        'braking in a turn with load transfer (default)')
+    parser.add_argument('--storage', choices=sorted(STORAGES), default='sqlite3',
+                        help='rosbag2 storage (default sqlite3)')
+    parser.add_argument('--rate', type=float, default=100.0,
+                        help='samples per second on every topic, Hz (default 100)')
+    parser.add_argument('--duration', type=float, default=None,
+                        help='length of the bag, s (default: paper 30, drive 20)')
+    parser.add_argument('--seed', type=int, default=0, help='seed of the noise (default 0)')
+    parser.add_argument('--wheels', default=','.join(topics.DEFAULT_WHEELS),
+                        help='comma-separated wheel names (default: %(default)s; the drive '
+                        'scenario takes four: front left, front right, rear left, rear '
+                        'right)')
+    parser.add_argument('--namespace', default='', help='topic namespace (default: none)')
+    parser.add_argument('--no-velocity', action='store_true',
+                        help='leave out the W/velocity topics')
+    parser.add_argument('--measured', metavar='MODEL', choices=MODEL_NAMES,
+                        help='add W/measured_force made by MODEL (one of '
+                        f'{", ".join(MODEL_NAMES)})')
+    parser.add_argument('--noise', type=float, default=0.0,
+                        help='standard deviation of the noise on measured Fx and Fy, N '
+                        '(default 0)')
+    parser.add_argument('--overwrite', action='store_true',
+                        help='replace OUT if it is an existing bag')
+    return parser.parse_args(argv)
+
+
+def run(args: argparse.Namespace) -> int:
+    """Make the bag described by ``args``; return the number of messages written."""
+    wheels: List[str] = [w.strip() for w in args.wheels.split(',') if w.strip()]
+    if not wheels or len(set(wheels)) != len(wheels):
+        raise ToolError(f'--wheels: need distinct wheel names, got {args.wheels!r}')
+    if not (args.rate > 0 and np.isfinite(args.rate)):
+        raise ToolError(f'--rate must be a positive number of Hz, got {args.rate}')
+    duration = scenarios.DEFAULT_DURATION[args.scenario] if args.duration is None \
+        else args.duration
+    if not (duration > 0 and np.isfinite(duration)):
+        raise ToolError(f'--duration must be a positive number of s, got {duration}')
+    if not (args.noise >= 0 and np.isfinite(args.noise)):
+        raise ToolError(f'--noise must be a non-negative number of N, got {args.noise}')
+    if args.noise > 0 and not args.measured:
+        raise ToolError('--noise applies to the measured topic: give --measured MODEL')
+    try:
+        series = scenarios.SCENARIOS[args.scenario](wheels, args.rate, duration, args.seed)
+    except ValueError as error:
+        raise ToolError(f'--scenario {args.scenario}: {error}') from None
+    check_output_dir(args.out, args.overwrite, 'metadata.yaml', 'a bag')
+    with atomic_directory(args.out) as staging:
+        count = write_bag(staging, series, args.storage, args.namespace,
+                          not args.no_velocity, args.measured, args.noise, args.seed)
+    return count
+
+
+def main(argv: Optional[Sequence[str]] = None) -> int:
+    """Run the tool; return the process exit code."""
+    args = parse_args(argv)
+    try:
+        count = run(args)
+    except (ToolError, OSError) as error:
+        return fail(TOOL, error)
+    print(f'{args.out}: {count} messages, scenario {args.scenario}, storage {args.storage}')
+    return 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())

@@ -1,0 +1,245 @@
+"""
+Opening, checking and writing rosbag2 bags (sqlite3 and mcap) with the ``rosbags`` library.
+
+Every failure of the library (a missing path, a file that is not a bag, a truncated or
+corrupted database or mcap file) becomes a one-line ``BagError`` naming the file and, when
+known, the topic. Bags are written into a temporary directory beside the target and renamed
+into place when complete, so a reader never sees a half-written bag.
+"""
+
+from __future__ import annotations
+
+import contextlib
+from pathlib import Path
+import shutil
+import struct
+import tempfile
+from typing import Any, Dict, Iterator, List, Mapping, Optional, Sequence, Tuple
+
+import apsw
+from rosbags.interfaces import Connection
+from rosbags.rosbag2 import Reader, ReaderError, StoragePlugin, Writer, WriterError
+from rosbags.serde import SerdeError
+from rosbags.typesys import get_typestore, Stores
+from tire_force_node import conversion
+from tire_force_node.bag.errors import BagError, ToolError
+
+#: The ROS 2 Jazzy message definitions, used to read and write every bag.
+TYPESTORE = get_typestore(Stores.ROS2_JAZZY)
+_TYPES = TYPESTORE.types
+#: Message classes for ``tire_force_node.conversion``, the rosbags flavour.
+MESSAGES = conversion.MessageClasses(
+    time=_TYPES['builtin_interfaces/msg/Time'], header=_TYPES['std_msgs/msg/Header'],
+    vector3=_TYPES['geometry_msgs/msg/Vector3'], wrench=_TYPES['geometry_msgs/msg/Wrench'],
+    wrench_stamped=_TYPES['geometry_msgs/msg/WrenchStamped'],
+    vector3_stamped=_TYPES['geometry_msgs/msg/Vector3Stamped'],
+    twist=_TYPES['geometry_msgs/msg/Twist'],
+    twist_stamped=_TYPES['geometry_msgs/msg/TwistStamped'])
+STRING_CLASS = _TYPES['std_msgs/msg/String']
+
+STORAGES = {'sqlite3': StoragePlugin.SQLITE3, 'mcap': StoragePlugin.MCAP}
+#: What the library raises on unreadable bag content (ord() of a truncated mcap record
+#: raises TypeError; a bad CDR record raises struct.error, IndexError or SerdeError).
+READ_ERRORS = (ReaderError, apsw.Error, OSError, EOFError, struct.error, SerdeError,
+               IndexError, KeyError, OverflowError, TypeError, ValueError,
+               UnicodeDecodeError)
+
+
+@contextlib.contextmanager
+def reading(path: Path, topic: Optional[str] = None) -> Iterator[None]:
+    """Turn the library's errors inside the block into a ``BagError`` for ``path``."""
+    try:
+        yield
+    except BagError:
+        raise
+    except READ_ERRORS as error:
+        raise BagError(path, f'cannot read the bag (truncated or corrupted?): '
+                       f'{type(error).__name__}: {error}', topic) from error
+
+
+def serialize(message: Any) -> bytes:
+    """Return the CDR bytes of a rosbags message object."""
+    return bytes(TYPESTORE.serialize_cdr(message, message.__msgtype__))
+
+
+def deserialize(raw: bytes, msgtype: str) -> Any:
+    """Return the rosbags message object of CDR bytes ``raw`` of type ``msgtype``."""
+    return TYPESTORE.deserialize_cdr(raw, msgtype)
+
+
+class BagReader:
+    """
+    A rosbag2 bag opened for reading: a directory with ``metadata.yaml``, or a .db3/.mcap file.
+
+    Use as a context manager. ``topics`` maps each topic to its message type; ``counts`` to
+    its number of messages.
+    """
+
+    def __init__(self, path: Any) -> None:
+        """Check that ``path`` exists and looks like a bag; raise ``BagError`` if not."""
+        self.path = Path(path)
+        if not self.path.exists():
+            raise BagError(self.path, 'no such file or directory')
+        if self.path.is_dir() and not (self.path / 'metadata.yaml').exists():
+            raise BagError(self.path, 'not a rosbag2 bag: the directory has no metadata.yaml')
+        if self.path.is_file() and self.path.suffix not in ('.db3', '.mcap'):
+            raise BagError(self.path, 'not a rosbag2 bag: expected a bag directory or a '
+                           '.db3 or .mcap file')
+        self.reader = Reader(self.path)
+        self.topics: Dict[str, str] = {}
+        self.counts: Dict[str, int] = {}
+
+    def __enter__(self) -> 'BagReader':
+        """Open the bag and read its topic list."""
+        with reading(self.path):
+            self.reader.open()
+        try:
+            with reading(self.path):
+                for connection in self.reader.connections:
+                    self.topics.setdefault(connection.topic, connection.msgtype)
+                    if connection.msgtype != self.topics[connection.topic]:
+                        raise BagError(self.path, 'has several message types: '
+                                       f'{self.topics[connection.topic]}, '
+                                       f'{connection.msgtype}', connection.topic)
+                    self.counts[connection.topic] = (self.counts.get(connection.topic, 0)
+                                                     + connection.msgcount)
+        except BaseException:
+            self.reader.close()
+            raise
+        return self
+
+    def __exit__(self, *exc_info: Any) -> None:
+        """Close the bag."""
+        self.reader.close()
+
+    def connections(self, topic: str) -> List[Connection]:
+        """Return the library's connections of ``topic``."""
+        return [c for c in self.reader.connections if c.topic == topic]
+
+    def storage_readers(self) -> Tuple[Optional[str], List[Any]]:
+        """
+        Return (storage id, the library's per-file readers) for the fast decoder.
+
+        The storage id is ``None`` when the bag is compressed per file or per message, which
+        the fast decoder leaves to the library.
+        """
+        storage = self.reader.storage
+        if hasattr(storage, 'storages'):  # a bag directory
+            if storage.metadata.compression_mode:
+                return None, []
+            files = list(storage.storages)
+        else:
+            files = [storage]
+        kinds = {type(f).__name__ for f in files}
+        kind = {'Sqlite3Reader': 'sqlite3', 'McapReader': 'mcap'}.get(kinds.pop()) \
+            if len(kinds) == 1 else None
+        return kind, files
+
+    def require(self, expected: Mapping[str, str], what: str = 'the expected topics') -> None:
+        """
+        Check that every topic of ``expected`` ({topic: type}) is present with its type.
+
+        Raises ``BagError`` listing the missing topics and the ones the bag has, or naming
+        the topic with the wrong type.
+        """
+        missing = [topic for topic in expected if topic not in self.topics]
+        if missing:
+            have = ', '.join(f'{t} ({self.topics[t]})' for t in sorted(self.topics)) or 'none'
+            raise BagError(self.path, f'missing {what}: {", ".join(missing)}; '
+                           f'expected {", ".join(expected)}; the bag has: {have}')
+        for topic, msgtype in expected.items():
+            self.require_type(topic, msgtype)
+
+    def require_type(self, topic: str, msgtype: str) -> None:
+        """Raise ``BagError`` when ``topic`` is not of ``msgtype``."""
+        if self.topics[topic] != msgtype:
+            raise BagError(self.path, f'has message type {self.topics[topic]}, expected '
+                           f'{msgtype}', topic)
+
+    def messages(self, topics: Sequence[str]) -> Iterator[Tuple[str, int, bytes]]:
+        """Yield (topic, log time ns, CDR bytes) of ``topics`` in log-time order."""
+        connections = [c for topic in topics for c in self.connections(topic)]
+        if not connections:
+            return
+        with reading(self.path):
+            for connection, timestamp, raw in self.reader.messages(connections=connections):
+                yield connection.topic, timestamp, raw
+
+
+def check_output_dir(target: Path, overwrite: bool, marker: str, what: str) -> None:
+    """
+    Check that ``target`` may be written: absent, or replaceable.
+
+    An existing ``target`` is replaced only with ``overwrite`` and only when it holds
+    ``marker`` (e.g. ``metadata.yaml`` for a bag), so no unrelated folder is ever deleted.
+    Raises ``ToolError``.
+    """
+    if not target.exists():
+        return
+    if not overwrite:
+        raise ToolError(f'{target}: exists already; pass --overwrite to replace it')
+    if not (target.is_dir() and (target / marker).exists()):
+        raise ToolError(f'{target}: exists and is not {what} (no {marker}); not replacing it')
+
+
+@contextlib.contextmanager
+def atomic_directory(target: Path) -> Iterator[Path]:
+    """
+    Yield a path (not yet created) in a temporary folder beside ``target``.
+
+    When the block succeeds, the folder written there is renamed to ``target`` (replacing an
+    older one, checked beforehand with ``check_output_dir``); on failure it is removed, and
+    any previous ``target`` is left as it was.
+    """
+    target = Path(target)
+    target.parent.mkdir(parents=True, exist_ok=True)
+    staging = Path(tempfile.mkdtemp(prefix=f'.{target.name}.', suffix='.tmp',
+                                    dir=target.parent))
+    try:
+        fresh = staging / target.name
+        yield fresh
+        if target.exists():
+            old = staging / (target.name + '.old')
+            target.rename(old)
+        fresh.rename(target)
+    finally:
+        shutil.rmtree(staging, ignore_errors=True)
+
+
+class BagWriter:
+    """
+    A bag being written (rosbag2 version 9) into ``path``, which must not exist yet.
+
+    Use inside ``atomic_directory``; ``add_topic`` registers a topic, ``write`` a message.
+    """
+
+    def __init__(self, path: Path, storage: str) -> None:
+        """Prepare the bag ``path`` with storage ``sqlite3`` or ``mcap``."""
+        if storage not in STORAGES:
+            raise ToolError(f'unknown storage {storage!r}; choose one of '
+                            f'{", ".join(STORAGES)}')
+        self.path = path
+        self._writer = Writer(path, version=9, storage_plugin=STORAGES[storage])
+        self._connections: Dict[str, Connection] = {}
+
+    def __enter__(self) -> 'BagWriter':
+        """Create the bag directory and storage file."""
+        self._writer.open()
+        return self
+
+    def __exit__(self, *exc_info: Any) -> None:
+        """Finish the storage file and write ``metadata.yaml``."""
+        self._writer.close()
+
+    def add_topic(self, topic: str, msgtype: str) -> None:
+        """Register ``topic`` with message type ``msgtype`` (once)."""
+        if topic not in self._connections:
+            try:
+                self._connections[topic] = self._writer.add_connection(
+                    topic, msgtype, typestore=TYPESTORE)
+            except WriterError as error:
+                raise ToolError(f'{self.path}: cannot add topic {topic}: {error}') from None
+
+    def write(self, topic: str, timestamp: int, raw: bytes) -> None:
+        """Write the CDR bytes ``raw`` on ``topic`` at log time ``timestamp`` (ns)."""
+        self._writer.write(self._connections[topic], int(timestamp), raw)
