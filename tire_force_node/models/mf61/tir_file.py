@@ -190,8 +190,10 @@ def parse_tir(text: str, path: str = '<string>') -> TirFile:
             if in_table:
                 tables[section].append(_table_row(path, number, line))
                 continue
-            raise TirFileError(path, number, None, f'malformed line {line[:40]!r}: '
-                               f'expected KEY = value, a [SECTION] or a comment')
+            first = line.split()[0]
+            raise TirFileError(path, number, first if _KEY.match(first) else None,
+                               f'malformed line {line[:40]!r}: expected KEY = value, '
+                               f'a [SECTION] or a comment')
         in_table = False
         entry = _entry(path, number, section, line)
         if entry.key in sections[section]:
