@@ -10,6 +10,7 @@ import time
 
 from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import TwistStamped, Vector3Stamped, WrenchStamped
+from rcl_interfaces.msg import Parameter as ParameterMsg
 from rcl_interfaces.srv import GetParameters, SetParameters, SetParametersAtomically
 from rclpy.node import Node
 from rclpy.parameter import Parameter
@@ -75,8 +76,13 @@ class Probe:
     """
 
     def __init__(self, executor, context=None, namespace='', target='/tire_force_node',
-                 wheels=WHEELS, extra_outputs=()):
-        """Create the probe node in ``namespace`` for the node named ``target``."""
+                 wheels=WHEELS, outputs=None, extra_outputs=()):
+        """
+        Create the probe node in ``namespace`` for the node named ``target``.
+
+        ``outputs``: the force topics to record and wait for (default: ``W/force`` of every
+        wheel); ``extra_outputs``: model names whose ``W/force/<model>`` are recorded too.
+        """
         self.node = Node('probe', namespace=namespace, context=context)
         self.executor = executor
         executor.add_node(self.node)
@@ -90,9 +96,10 @@ class Probe:
                                                           reliable)
             self.velocity[wheel] = self.node.create_publisher(TwistStamped,
                                                               f'{wheel}/velocity', reliable)
-            self._force_subs.append(self.subscribe(f'{wheel}/force'))
             for model in extra_outputs:
                 self.subscribe(f'{wheel}/force/{model}')
+        for topic in [f'{w}/force' for w in wheels] if outputs is None else outputs:
+            self._force_subs.append(self.subscribe(topic))
         self.diagnostics = []
         self._diagnostics_sub = self.node.create_subscription(
             DiagnosticArray, '/diagnostics', self.diagnostics.append, 10)
@@ -157,7 +164,7 @@ class Probe:
     def get(self, *names):
         """Return the values of the parameters ``names`` (through GetParameters)."""
         response = self.call(self.get_client, GetParameters.Request(names=list(names)))
-        return [Parameter.from_parameter_msg(_named(n, v)).value
+        return [Parameter.from_parameter_msg(ParameterMsg(name=n, value=v)).value
                 for n, v in zip(names, response.values)]
 
     def destroy(self):
@@ -171,11 +178,6 @@ def _ros_name(keyword):
     return keyword.replace('__', '.')
 
 
-def _named(name, value):
-    from rcl_interfaces.msg import Parameter as ParameterMsg
-    return ParameterMsg(name=name, value=value)
-
-
 def wrench_tuple(msg):
     """Return (Fx, Fy, Fz, Mz, torque x, torque y) of a WrenchStamped."""
     f, t = msg.wrench.force, msg.wrench.torque
@@ -187,24 +189,29 @@ def all_finite(msg):
     return all(math.isfinite(v) for v in wrench_tuple(msg))
 
 
-def start_node(*ros_args, env=None):
-    """Start ``tire_force_node --ros-args ...`` as a separate process (its output piped)."""
+def start_node(log_path, *ros_args, env=None):
+    """
+    Start ``tire_force_node --ros-args ...`` as a separate process.
+
+    Its output goes to the file ``log_path`` (a pipe nobody reads could fill and block it).
+    """
     command = [str(EXECUTABLE)] + (['--ros-args', *ros_args] if ros_args else [])
-    return subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
-                            text=True, env=env or dict(os.environ))
+    with open(log_path, 'w') as log:
+        return subprocess.Popen(command, stdout=log, stderr=subprocess.STDOUT, text=True,
+                                env=env or dict(os.environ))
 
 
 def stop_process(process, sig=signal.SIGINT, timeout_s=10.0):
-    """Send ``sig``, wait up to ``timeout_s``, kill if still running; return (rc, output)."""
+    """Send ``sig``, wait up to ``timeout_s``, kill if still running; return the exit code."""
     if process.poll() is None:
         process.send_signal(sig)
     try:
-        output, _ = process.communicate(timeout=timeout_s)
+        return process.wait(timeout=timeout_s)
     except subprocess.TimeoutExpired:
         process.kill()
-        output, _ = process.communicate()
+        process.wait()
         clean_shm()
-    return process.returncode, output
+        return None
 
 
 def clean_shm():

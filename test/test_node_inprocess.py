@@ -151,7 +151,8 @@ def test_publish_all_models_side_by_side(running):
         (msg,) = probe.wait_outputs(topic, 1)
         assert_output(msg, expected(make_model(name), -0.08, -0.04, 5000.0), 5000.0, stamp,
                       'front_right')
-    assert wrench_tuple(active) == wrench_tuple(probe.forces[topics[2]][0])
+    assert wrench_tuple(active) == wrench_tuple(
+        probe.forces['front_right/force/modified_dugoff'][0])
     assert probe.set_parameters(publish_all_models=False)[0].successful
     assert spin_until(probe.executor, lambda: all(
         probe.node.count_publishers(t) == 0 for t in topics))
@@ -187,6 +188,11 @@ def test_model_parameters_set_and_rejected_singly(running):
     (result,) = probe.set_parameters(wheels=['a'])
     assert not result.successful and 'read-only' in result.reason
     assert probe.get('dugoff.mu0', 'wheels') == [0.5, list(WHEELS)]
+    if 'mf61' in MODEL_CLASSES:  # a string parameter the library checks (the file exists)
+        (result,) = probe.set_parameters(mf61__tir_file='no_such_tyre.tir')
+        assert not result.successful
+        assert result.reason.startswith('mf61') and 'no_such_tyre.tir' in result.reason
+        assert probe.get('mf61.tir_file') == [make_model('mf61').parameters['tir_file']]
     stamp, msg = send_and_wait(probe, 'front_left', -0.1, 0.02, 4000.0)
     assert_output(msg, expected(make_model('dugoff', mu0=0.5), -0.1, 0.02, 4000.0), 4000.0,
                   stamp, 'front_left')
