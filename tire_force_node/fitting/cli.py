@@ -1,0 +1,185 @@
+"""
+``tire_force_fit``: fit a tire model's parameters to data and write a node params file.
+
+Data: a CSV of kappa, alpha, Fz, u, Fx, Fy (``--csv``) or a reference model's sweep of
+loads and slips (``--reference``).
+Prints the report (errors per load band before and after, fitted values with their
+uncertainty) and writes the fitted model as a ROS 2 params file (``--output``) that
+``tire_force_node --ros-args --params-file FILE`` loads as it is. Nothing is written when
+the fit fails.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from typing import Any, Dict, List, Optional, Sequence, Tuple
+
+from tire_force_node import paper
+from tire_force_node.atomic_write import write_text
+from tire_force_node.fitting.data import (FitData, FitDataError, read_csv, reference_model,
+                                          reference_sweep, SWEEPS)
+from tire_force_node.fitting.plot import plot_fit
+from tire_force_node.fitting.problem import (choose_free, fit, FitError, FitResult,
+                                             FitSettings, LOSSES, parse_bounds,
+                                             resolve_bounds, WEIGHTINGS)
+from tire_force_node.fitting.report import fit_report, load_bands
+from tire_force_node.models import make_model, MODEL_NAMES, TireModel
+from tire_force_node.param_file import (DEFAULT_NODE_NAME, model_from_params_file,
+                                        write_params_file)
+
+PROG = 'tire_force_fit'
+
+
+def _names(text: str) -> List[str]:
+    return [name.strip() for name in text.split(',') if name.strip()]
+
+
+def _numbers(text: str) -> List[float]:
+    try:
+        return [float(v) for v in _names(text)]
+    except ValueError:
+        raise argparse.ArgumentTypeError(f'expected comma-separated numbers, got {text!r}')
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """Return the command-line parser."""
+    parser = argparse.ArgumentParser(
+        prog=PROG, description=__doc__.strip().split('\n')[0].strip('`: '),
+        formatter_class=argparse.ArgumentDefaultsHelpFormatter)
+    parser.add_argument('--model', required=True, choices=MODEL_NAMES, help='model to fit')
+    source = parser.add_argument_group('data (exactly one)')
+    exclusive = source.add_mutually_exclusive_group(required=True)
+    exclusive.add_argument('--csv', metavar='FILE',
+                           help='CSV with a header: slip_ratio (kappa), slip_angle (alpha, '
+                           'rad), normal_load (fz, N), speed (u, m/s), fx, fy (N), optional '
+                           'camber (rad); empty or nan = not measured')
+    exclusive.add_argument('--reference', metavar='MODEL',
+                           help='reference: a model name (its defaults) or a params YAML '
+                           'file; its forces over --sweep at --loads are the data')
+    source.add_argument('--sweep', choices=SWEEPS, default='paper',
+                        help='reference sweep: paper = braking slip 0..1 at alpha 0.035 '
+                        'rad (Fx) and alpha 0..20 deg at zero slip (Fy); pure = kappa '
+                        '-1..1 and alpha -20..20 deg; combined = kappa -1..1 at 9 slip '
+                        'angles')
+    source.add_argument('--loads', type=_numbers, default=list(paper.LOADS),
+                        help='reference loads, N, comma-separated')
+    source.add_argument('--points', type=int, default=401, help='samples per sweep curve')
+    source.add_argument('--speed', type=float, default=paper.SPEED,
+                        help='reference speed u, m/s')
+    params = parser.add_argument_group('parameters')
+    params.add_argument('--start', metavar='FILE',
+                        help='start values from a params YAML file of the same model '
+                        "(default: the model's defaults)")
+    params.add_argument('--set', action='append', default=[], metavar='NAME=VALUE',
+                        help='set a start (or fixed) value; repeatable')
+    params.add_argument('--free', type=_names, metavar='A,B,...',
+                        help='parameters to fit (default: every numeric parameter that '
+                        'moves the measured forces)')
+    params.add_argument('--fix', type=_names, default=[], metavar='A,B,...',
+                        help='parameters to hold at their start values')
+    params.add_argument('--bounds', action='append', default=[], metavar='NAME=LOW:HIGH',
+                        help='bounds of a free parameter (an empty side keeps the '
+                        'default); default: its allowed range, an open end at start '
+                        '-/+ 10 |start|; repeatable')
+    solver = parser.add_argument_group('fit')
+    solver.add_argument('--loss', choices=LOSSES, default='linear',
+                        help='scipy least_squares loss (linear = ordinary least squares)')
+    solver.add_argument('--f-scale', type=float, default=1.0,
+                        help='robust loss margin, in residual units (N, or F/Fz)')
+    solver.add_argument('--weighting', choices=WEIGHTINGS, default='none',
+                        help='none: residuals in N; load: residuals divided by Fz')
+    solver.add_argument('--max-evaluations', type=int, default=None,
+                        help='most model evaluations (default: 100 per free parameter)')
+    output = parser.add_argument_group('output')
+    output.add_argument('--output', '-o', required=True, metavar='FILE.yaml',
+                        help='params YAML to write (for tire_force_node --params-file)')
+    output.add_argument('--node-name', default=DEFAULT_NODE_NAME,
+                        help='node name key of the params YAML')
+    output.add_argument('--load-bands', type=_numbers, metavar='EDGES',
+                        help='load band edges, N (default: one band per load when there '
+                        'are few, else quartiles)')
+    output.add_argument('--baseline', action='append', default=[], metavar='MODEL',
+                        help='also report this model (name or params YAML); repeatable')
+    output.add_argument('--report', metavar='FILE.md', help='also write the report here')
+    output.add_argument('--plot', metavar='FILE.png', help='write a plot of the fit here')
+    return parser
+
+
+def load_data(args: argparse.Namespace) -> FitData:
+    """Return the samples the arguments name."""
+    if args.csv:
+        return read_csv(args.csv)
+    label, model = reference_model(args.reference)
+    return reference_sweep(model, label, args.sweep, args.loads, args.points, args.speed)
+
+
+def start_model(args: argparse.Namespace) -> TireModel:
+    """Return the model to start from: defaults, or --start, then every --set."""
+    if args.start:
+        name, model = model_from_params_file(args.start)
+        if name != args.model:
+            raise FitError(f'{args.start}: holds model {name!r}, not {args.model!r}')
+    else:
+        model = make_model(args.model)
+    specs = {spec.name: spec for spec in model.PARAMETERS}
+    changes: Dict[str, Any] = {}
+    for item in args.set:
+        name, sep, text = item.partition('=')
+        name = name.strip()
+        if not sep or name not in specs:
+            raise FitError(f'--set {item!r}: expected NAME=VALUE with NAME one of '
+                           f'{", ".join(specs)}')
+        if specs[name].kind == 'string':
+            changes[name] = text.strip()
+        else:
+            try:
+                changes[name] = float(text)
+            except ValueError:
+                raise FitError(f'--set {item!r}: {name} needs a number') from None
+    return model.with_parameters(**changes)
+
+
+def run(args: argparse.Namespace) -> Tuple[FitResult, str]:
+    """Fit as the arguments say and write the outputs; return (result, report text)."""
+    data = load_data(args)
+    model = start_model(args)
+    free, notes = choose_free(model, data, args.free, args.fix)
+    bounds = resolve_bounds(model, free, parse_bounds(args.bounds))
+    settings = FitSettings(loss=args.loss, f_scale=args.f_scale, weighting=args.weighting,
+                           max_evaluations=args.max_evaluations)
+    result = fit(model, data, free, bounds, settings, notes)
+    baselines = [reference_model(spec) for spec in args.baseline]
+    bands = load_bands(data.normal_load, args.load_bands)
+    report = fit_report(result, data, bands, baselines)
+    comment = (f'{args.model} fitted by {PROG} to the {data.source}\n'
+               f'free: {", ".join(result.free)}\n'
+               f'RMS residual {result.rms_start:.4g} -> {result.rms:.4g} '
+               f'({settings.describe()})')
+    if args.report:
+        write_text(args.report, report)
+    if args.plot:
+        models = baselines + [(f'{args.model} (start)', result.start),
+                              (f'{args.model} (fitted)', result.fitted)]
+        plot_fit(data, models, args.plot, f'{args.model} fitted to the {data.source}')
+    # Last, so that a params file exists only when everything else succeeded.
+    write_params_file(args.output, args.model, result.fitted.parameters, args.node_name,
+                      comment=comment)
+    return result, report
+
+
+def main(argv: Optional[Sequence[str]] = None) -> int:
+    """Run the tool; return the process exit code (0 ok, 1 failed, 2 bad usage)."""
+    args = build_parser().parse_args(argv)
+    try:
+        _, report = run(args)
+    except (FitError, FitDataError, ValueError, OSError) as error:
+        print(f'{PROG}: error: {error}', file=sys.stderr)
+        return 1
+    print(report)
+    print(f'wrote {args.output}', file=sys.stderr)
+    return 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())
