@@ -220,6 +220,8 @@ def test_tir_file_names_resolve_to_shipped_files_or_paths(tmp_path, monkeypatch)
 def test_shipped_files_load_completely(path):
     c = load_coefficients(path)
     assert c.fittyp in (61, 62) and c.tyre_side == 'LEFT'
-    assert all(math.isfinite(v) or k in ('KPUMIN', 'KPUMAX') for k, v in c.values.items())
+    assert all(math.isfinite(v) for v in c.values.values())
+    with pytest.raises(TypeError):
+        c.values['PDY1'] = 2.0  # the coefficients of a model cannot change under it
     header = path.read_text().splitlines()[:12]
     assert any('Source of the values' in line for line in header)

@@ -19,6 +19,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 import math
 from pathlib import Path
+from types import MappingProxyType
 from typing import Dict, Mapping, Tuple, Union
 
 from tire_force_node.models.mf61.tir_file import read_tir, TirFile, TirFileError
@@ -100,7 +101,7 @@ class Coefficients:
     """
     The MF 6.1 coefficients of one file, in SI units, plus its version and tyre side.
 
-    ``values`` holds every key of :data:`SECTION_KEYS` (defaults filled in);
+    ``values`` holds every key of :data:`SECTION_KEYS` (defaults filled in), read-only;
     ``tyre_side`` is ``'LEFT'`` or ``'RIGHT'`` (the file's ``TYRESIDE``, the side the
     tyre was measured on); ``tir`` is the parsed file, unknown keys included.
     """
@@ -138,7 +139,7 @@ def coefficients_from_tir(tir: TirFile) -> Coefficients:
     if tir.entry('INFLPRES') is None:
         values['INFLPRES'] = values['NOMPRES']
     side = tir.string('TYRESIDE', default='LEFT', section='MODEL').strip().upper()
-    coefficients = Coefficients(str(tir.path), fittyp, side, values, tir)
+    coefficients = Coefficients(str(tir.path), fittyp, side, MappingProxyType(values), tir)
     _check(coefficients)
     return coefficients
 
