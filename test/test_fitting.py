@@ -327,3 +327,13 @@ def test_csv_aliases_comments_and_dropped_samples(tmp_path):
     assert fit_data.camber.tolist() == [0.0, 0.01]
     assert any('Fz <= 0' in note for note in fit_data.notes)
     assert any('non-finite input' in note for note in fit_data.notes)
+
+
+def test_reference_set_changes_the_reference(tmp_path):
+    out = tmp_path / 'fitted.yaml'
+    assert cli.main(['--model', 'dugoff', '--reference', 'dugoff', '--reference-set',
+                     'mu0=0.9', '--sweep', 'combined', '--points', '41', '--free', 'mu0',
+                     '-o', str(out)]) == 0
+    assert model_from_params_file(out)[1].parameters['mu0'] == pytest.approx(0.9, rel=1e-6)
+    assert cli.main(['--model', 'dugoff', '--reference', 'dugoff', '--reference-set',
+                     'mu=0.9', '-o', str(out)]) == 1

@@ -57,6 +57,9 @@ def build_parser() -> argparse.ArgumentParser:
     exclusive.add_argument('--reference', metavar='MODEL',
                            help='reference: a model name (its defaults) or a params YAML '
                            'file; its forces over --sweep at --loads are the data')
+    source.add_argument('--reference-set', action='append', default=[],
+                        metavar='NAME=VALUE', help='set a parameter of the reference, e.g. '
+                        'tir_file=my_tire.tir; repeatable')
     source.add_argument('--sweep', choices=SWEEPS, default='paper',
                         help='reference sweep: paper = braking slip 0..1 at alpha 0.035 '
                         'rad (Fx) and alpha 0..20 deg at zero slip (Fy); pure = kappa '
@@ -111,7 +114,30 @@ def load_data(args: argparse.Namespace) -> FitData:
     if args.csv:
         return read_csv(args.csv)
     label, model = reference_model(args.reference)
+    if args.reference_set:
+        model = with_settings(model, args.reference_set, '--reference-set')
+        label += ' with ' + ', '.join(args.reference_set)
     return reference_sweep(model, label, args.sweep, args.loads, args.points, args.speed)
+
+
+def with_settings(model: TireModel, items: Sequence[str], option: str) -> TireModel:
+    """Return ``model`` with the ``NAME=VALUE`` items of ``option`` applied (validated)."""
+    specs = {spec.name: spec for spec in model.PARAMETERS}
+    changes: Dict[str, Any] = {}
+    for item in items:
+        name, sep, text = item.partition('=')
+        name = name.strip()
+        if not sep or name not in specs:
+            raise FitError(f'{option} {item!r}: expected NAME=VALUE with NAME a parameter '
+                           f'of {model.NAME}: {", ".join(specs)}')
+        if specs[name].kind == 'string':
+            changes[name] = text.strip()
+        else:
+            try:
+                changes[name] = float(text)
+            except ValueError:
+                raise FitError(f'{option} {item!r}: {name} needs a number') from None
+    return model.with_parameters(**changes)
 
 
 def start_model(args: argparse.Namespace) -> TireModel:
@@ -122,22 +148,7 @@ def start_model(args: argparse.Namespace) -> TireModel:
             raise FitError(f'{args.start}: holds model {name!r}, not {args.model!r}')
     else:
         model = make_model(args.model)
-    specs = {spec.name: spec for spec in model.PARAMETERS}
-    changes: Dict[str, Any] = {}
-    for item in args.set:
-        name, sep, text = item.partition('=')
-        name = name.strip()
-        if not sep or name not in specs:
-            raise FitError(f'--set {item!r}: expected NAME=VALUE with NAME one of '
-                           f'{", ".join(specs)}')
-        if specs[name].kind == 'string':
-            changes[name] = text.strip()
-        else:
-            try:
-                changes[name] = float(text)
-            except ValueError:
-                raise FitError(f'--set {item!r}: {name} needs a number') from None
-    return model.with_parameters(**changes)
+    return with_settings(model, args.set, '--set')
 
 
 def run(args: argparse.Namespace) -> Tuple[FitResult, str]:

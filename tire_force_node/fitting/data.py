@@ -78,6 +78,8 @@ class FitData:
     fy: np.ndarray
     curves: Tuple[Curve, ...] = ()
     notes: Tuple[str, ...] = ()
+    #: What the forces are, in plot legends: 'measured', or the reference model.
+    label: str = 'measured'
 
     def __len__(self) -> int:
         """Return the number of samples."""
@@ -96,7 +98,7 @@ class FitData:
 
 
 def make_fit_data(source: str, columns: Dict[str, np.ndarray],
-                  curves: Sequence[Curve] = ()) -> FitData:
+                  curves: Sequence[Curve] = (), label: str = 'measured') -> FitData:
     """
     Return checked ``FitData`` from arrays named as INPUTS and FORCES (camber optional).
 
@@ -131,7 +133,8 @@ def make_fit_data(source: str, columns: Dict[str, np.ndarray],
                            'infinite; nothing to fit')
     for name in FORCES:  # an infinite force is as unusable as a missing one
         kept[name] = np.where(np.isfinite(kept[name]), kept[name], np.nan)
-    return FitData(source=source, curves=tuple(curves), notes=tuple(notes), **kept)
+    return FitData(source=source, curves=tuple(curves), notes=tuple(notes), label=label,
+                   **kept)
 
 
 def read_csv(path: PathLike) -> FitData:
@@ -251,7 +254,7 @@ def reference_sweep(model: TireModel, label: str, sweep: str = 'paper',
     source = (f'reference {label}, {sweep} sweep, Fz = '
               f'{", ".join(f"{load:g}" for load in loads)} N, u = {speed:g} m/s')
     return make_fit_data(source, {k: np.concatenate(v) for k, v in columns.items()},
-                         curves)
+                         curves, label=label)
 
 
 #: One curve of a sweep: name, kappa, alpha, plot axis (None: no plot), axis label, and

@@ -46,7 +46,7 @@ def _curves(data: FitData, predictions: List[Tuple[str, Tuple[np.ndarray, ...]]]
             color = colors.get(curve.load, 'k')
             measured = getattr(data, curve.force)[curve.indices]
             axis.plot(curve.axis, _shown(curve, measured), '-', color=color, linewidth=1.6,
-                      label=f'data, Fz = {curve.load:g} N')
+                      label=f'{data.label}, Fz = {curve.load:g} N')
             for (_, forces), style in zip(predictions, _STYLES):
                 force = forces[0 if curve.force == 'fx' else 1][curve.indices]
                 axis.plot(curve.axis, _shown(curve, force), linestyle=style, color=color,
@@ -78,7 +78,7 @@ def _scatter(data: FitData, predictions: List[Tuple[str, Tuple[np.ndarray, ...]]
         if mask.any():
             low, high = float(measured[mask].min()), float(measured[mask].max())
             axis.plot([low, high], [low, high], 'k-', linewidth=0.8, label='predicted = measured')
-        axis.set_xlabel(f'measured {_FORCES[name]} [N]')
+        axis.set_xlabel(f'{data.label} {_FORCES[name]} [N]')
         axis.set_ylabel(f'predicted {_FORCES[name]} [N]')
         axis.grid(True, alpha=0.3)
         axis.legend(fontsize=7)
