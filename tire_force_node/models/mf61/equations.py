@@ -208,9 +208,10 @@ def evaluate(c: Coefficients, kappa: Any, alpha: Any, gamma: Any, fz: Any, speed
                           + (c['QDZ10'] + c['QDZ11'] * dfz) * ops.abs(gamma_s))
                        * gamma_s * c['LKZC'])
           * lmuy * ops.cos(alpha))
+    # The trail carries cos(alpha') (4.E33, 4.E73); Mzr only the cos(alpha) of Dr (4.E36).
     trail_scale = cos_alpha_prime * smooth
     t0 = magic_cosine(alpha_t, bt, ct, dt, et, ops) * trail_scale
-    mzr0 = dr * ops.cos(ops.atan(br * alpha_r)) * trail_scale
+    mzr0 = dr * ops.cos(ops.atan(br * alpha_r)) * smooth
     mz0 = -t0 * lat0.fy0 + mzr0
 
     stiffness_ratio = kxk / kya_p * kappa
@@ -218,7 +219,7 @@ def evaluate(c: Coefficients, kappa: Any, alpha: Any, gamma: Any, fz: Any, speed
     alpha_t_eq = ops.sqrt(alpha_t * alpha_t + ratio_sq) * ops.sgn(alpha_t)
     alpha_r_eq = ops.sqrt(alpha_r * alpha_r + ratio_sq) * ops.sgn(alpha_r)
     t = magic_cosine(alpha_t_eq, bt, ct, dt, et, ops) * trail_scale
-    mzr = dr * ops.cos(ops.atan(br * alpha_r_eq)) * trail_scale
+    mzr = dr * ops.cos(ops.atan(br * alpha_r_eq)) * smooth
     s = r0 * (c['SSZ1'] + c['SSZ2'] * (fy / fz0p) + (c['SSZ3'] + c['SSZ4'] * dfz) * gamma_s) \
         * c['LS']
     mz = -t * gyk * lat0.fy0 + mzr + s * fx
