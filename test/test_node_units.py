@@ -322,3 +322,17 @@ def test_share_directory_from_the_ament_index(monkeypatch, tmp_path):
     (tmp_path / 'share/tire_force_node/config').mkdir(parents=True)
     monkeypatch.setenv('AMENT_PREFIX_PATH', str(tmp_path))
     assert share.share_directory() == tmp_path / 'share' / 'tire_force_node'
+
+
+def test_fill_wrench_stamped_equals_build():
+    from builtin_interfaces.msg import Time
+    from geometry_msgs.msg import Vector3, Wrench, WrenchStamped
+    from std_msgs.msg import Header
+    from tire_force_node import conversion
+    classes = conversion.MessageClasses(time=Time, header=Header, vector3=Vector3,
+                                        wrench=Wrench, wrench_stamped=WrenchStamped)
+    reused = conversion.fill_wrench_stamped(WrenchStamped(), 1, 'old', 9.0, 9.0, 9.0, 9.0)
+    reused.wrench.torque.x = 5.0  # whatever a previous user left there
+    args = (7 * NS + 25, 'rear_left', -1200.5, 300.25, 4000.0, -12.0)
+    assert conversion.fill_wrench_stamped(reused, *args) == conversion.build_wrench_stamped(
+        classes, *args)

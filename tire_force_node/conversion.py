@@ -112,6 +112,23 @@ def build_wrench_stamped(classes: MessageClasses, stamp: int, frame_id: str, fx:
                               torque=classes.vector3(x=0.0, y=0.0, z=float(mz))))
 
 
+def fill_wrench_stamped(msg: Any, stamp: int, frame_id: str, fx: float, fy: float,
+                        fz: float, mz: float) -> Any:
+    """
+    Write a force output into an existing ``WrenchStamped`` and return it.
+
+    The same fields as :func:`build_wrench_stamped` (torque x and y are set to 0). The node
+    reuses one message per topic: publishing copies it, and building the six nested
+    messages anew costs more than the rest of a publish.
+    """
+    header, force, torque = msg.header, msg.wrench.force, msg.wrench.torque
+    header.stamp.sec, header.stamp.nanosec = stamp_fields(stamp)
+    header.frame_id = frame_id
+    force.x, force.y, force.z = float(fx), float(fy), float(fz)
+    torque.x, torque.y, torque.z = 0.0, 0.0, float(mz)
+    return msg
+
+
 def _header(classes: MessageClasses, stamp: int, frame_id: str) -> Any:
     sec, nanosec = stamp_fields(stamp)
     return classes.header(stamp=classes.time(sec=sec, nanosec=nanosec), frame_id=frame_id)

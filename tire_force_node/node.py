@@ -28,9 +28,8 @@ import signal
 import time
 from typing import Any, Dict, List, Optional, Sequence, Tuple
 
-from builtin_interfaces.msg import Time
 from diagnostic_msgs.msg import DiagnosticArray
-from geometry_msgs.msg import TwistStamped, Vector3, Vector3Stamped, Wrench, WrenchStamped
+from geometry_msgs.msg import TwistStamped, Vector3Stamped, WrenchStamped
 from rcl_interfaces.msg import SetParametersResult
 import rclpy
 from rclpy.exceptions import ParameterException
@@ -40,7 +39,6 @@ from rclpy.parameter import Parameter
 from rclpy.publisher import Publisher
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 from rclpy.signals import SignalHandlerOptions
-from std_msgs.msg import Header
 
 from tire_force_node import conversion
 from tire_force_node.diagnostics import Throttle, wheel_status, WheelCounters
@@ -55,8 +53,6 @@ DIAGNOSTICS_PERIOD_S = 1.0
 LOG_THROTTLE_S = 5.0
 #: spin_once timeout, s: how long a stop signal may wait for the loop to notice it.
 SPIN_TIMEOUT_S = 0.1
-MESSAGES = conversion.MessageClasses(time=Time, header=Header, vector3=Vector3,
-                                     wrench=Wrench, wrench_stamped=WrenchStamped)
 _RELIABILITY = {'reliable': ReliabilityPolicy.RELIABLE,
                 'best_effort': ReliabilityPolicy.BEST_EFFORT}
 
@@ -79,6 +75,8 @@ class Wheel:
         self.reported = WheelCounters()
         self.force: Optional[Publisher] = None
         self.per_model: Dict[str, Publisher] = {}
+        # Filled and published for every output of this wheel (publish copies it).
+        self.output = WrenchStamped()
 
 
 class TireForceNode(Node):
@@ -244,14 +242,14 @@ class TireForceNode(Node):
             self._problem(wheel, 'clamped', f'{wheel.name}/slip at '
                           f'{_stamp_text(slip.stamp_ns)}: {names} clamped to the model range')
         fz = conversion.published_load(normal_load)
-        wheel.force.publish(conversion.build_wrench_stamped(
-            MESSAGES, slip.stamp_ns, frame_id, forces[0], forces[1], fz, forces[2]))
+        wheel.force.publish(conversion.fill_wrench_stamped(
+            wheel.output, slip.stamp_ns, frame_id, forces[0], forces[1], fz, forces[2]))
         counters.outputs += 1
         for model, publisher in wheel.per_model.items():
             other = self._forces(wheel, state.models[model], slip, normal_load, speed)
             if other is not None:
-                publisher.publish(conversion.build_wrench_stamped(
-                    MESSAGES, slip.stamp_ns, frame_id, other[0], other[1], fz, other[2]))
+                publisher.publish(conversion.fill_wrench_stamped(
+                    wheel.output, slip.stamp_ns, frame_id, other[0], other[1], fz, other[2]))
 
     def _forces(self, wheel: Wheel, model: TireModel, slip: conversion.SlipInput,
                 normal_load: float, speed: float) -> Optional[Tuple[float, float, float]]:
