@@ -45,6 +45,8 @@ setup(
             'tire_force_fit = tire_force_node.fitting.cli:main',
             'tire_force_node = tire_force_node.node:main',
             'tire_force_make_bag = tire_force_node.bag.make_bag:main',
+            'tire_force_replay = tire_force_node.bag.replay:main',
+            'tire_force_compare = tire_force_node.bag.compare:main',
         ],
     },
 )

@@ -46,7 +46,7 @@ ABS_FREQUENCY = 4.0
 TURN_SLIP_ANGLE = (-0.07, -0.05)
 #: Longest braking phase, s: ~2 s of full braking takes the car from 25 to ~11 m/s.
 MAX_BRAKING_S = 2.6
-NOISE = {'slip_ratio': 0.002, 'slip_angle': 0.0015, 'normal_load': 30.0, 'speed': 0.05}
+NOISE = {'slip_ratio': 0.001, 'slip_angle': 0.0015, 'normal_load': 30.0, 'speed': 0.05}
 
 
 @dataclass(frozen=True)

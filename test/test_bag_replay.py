@@ -1,0 +1,156 @@
+"""tire_force_replay through a real tire_force_node over localhost DDS."""
+
+import json
+import math
+import signal
+import subprocess
+
+from bag_test_utils import BIN, make_drive_bag, NS, run_tool, slip, T0, wheel_messages, \
+    write_messages
+import numpy as np
+import pytest
+from tire_force_node.bag import decode, scenarios, topics
+from tire_force_node.bag.store import BagReader, deserialize
+from tire_force_node.models import make_model
+
+pytestmark = pytest.mark.ros
+
+
+def outputs_and_records(path, namespace=''):
+    """Return ({wheel: force TopicData}, [record dicts]) of a replay's OUT bag."""
+    with BagReader(path) as bag:
+        wheels = topics.wheels_in(list(bag.topics), namespace)
+        wanted = {topics.wheel_topic(namespace, w, 'force'): decode.KINDS['force']
+                  for w in wheels}
+        data = decode.read_topics(bag, wanted)
+        records = [json.loads(deserialize(raw, topics.STRING).data)
+                   for _, _, raw in bag.messages([topics.MODEL_RECORD_TOPIC])]
+    return {w: data[topics.wheel_topic(namespace, w, 'force')] for w in wheels}, records
+
+
+def test_replay_with_a_model_switch_matches_the_library(tmp_path):
+    bag = make_drive_bag(tmp_path / 'drive', 'sqlite3', rate=50.0, duration=2.0)
+    out = tmp_path / 'replayed'
+    done = run_tool('tire_force_replay', bag, out, '--switch', '1.0:dugoff',
+                    '--storage', 'mcap')
+    assert done.returncode == 0, done.stderr
+    assert 'sent 400 load, 400 velocity, 400 slip; slips answered 400 of 400 expected' \
+        in done.stdout and 'lost 0' in done.stdout
+    outputs, records = outputs_and_records(out)
+    assert [(r['model'], r['from_stamp_ns']) for r in records] == [
+        ('magic_formula', T0), ('dugoff', T0 + NS)]
+    assert records[1]['parameters'] == make_model('dugoff').parameters
+    assert records[0]['speed'] == 15.0 and records[0]['load_timeout'] == 0.1
+    # The library, sample by sample: Magic Formula before bag time 1 s, Dugoff from it on.
+    for series in scenarios.drive(topics.DEFAULT_WHEELS, 50.0, 2.0, seed=3):
+        got = outputs[series.wheel]
+        assert np.array_equal(got.stamp, series.stamp)
+        for k, stamp in enumerate(series.stamp):
+            model = make_model('magic_formula' if stamp < T0 + NS else 'dugoff')
+            fx, fy, mz = model.forces(series.slip_ratio[k], series.slip_angle[k],
+                                      series.normal_load[k], series.speed[k])
+            assert got.values['fx'][k] == pytest.approx(float(fx), rel=1e-12, abs=1e-9)
+            assert got.values['fy'][k] == pytest.approx(float(fy), rel=1e-12, abs=1e-9)
+            assert got.values['mz'][k] == pytest.approx(float(mz), rel=1e-12, abs=1e-9)
+            assert got.values['fz'][k] == max(series.normal_load[k], 0.0)
+    # The compare tool follows the switch and finds the node's outputs exact.
+    report = tmp_path / 'report'
+    done = run_tool('tire_force_compare', out, '--reference', 'recorded', '--out', report)
+    assert done.returncode == 0, done.stderr
+    metrics = json.loads((report / 'metrics.json').read_text())
+    assert len(metrics['recorded_checks']) == 4
+    for check in metrics['recorded_checks']:
+        assert check['models'] == ['magic_formula', 'dugoff']
+        assert check['compared'] == 100 and check['max_difference'] < 1e-9
+
+
+@pytest.fixture
+def attached_node(tmp_path):
+    """Run a one-wheel node (Dugoff, mu0 0.9) in namespace /car; stop it afterwards."""
+    params = tmp_path / 'node.yaml'
+    params.write_text('/**:\n  ros__parameters:\n    wheels: [front_left]\n'
+                      '    model: dugoff\n    dugoff:\n      mu0: 0.9\n')
+    process = subprocess.Popen([str(BIN / 'tire_force_node'), '--ros-args', '-r',
+                                '__ns:=/car', '--params-file', str(params)],
+                               stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    yield process
+    process.send_signal(signal.SIGINT)
+    try:
+        process.wait(timeout=10)
+    except subprocess.TimeoutExpired:
+        process.kill()
+        process.wait()
+
+
+def test_attached_node_with_rejected_and_stale_slips(tmp_path, attached_node):
+    # Ten slips 50 ms apart; loads at 0-4 and 8-9 only. Slip 3 is NaN (rejected);
+    # slip 7 (0.35 s) is 150 ms after the last load (0.20 s) > load_timeout 0.1 s: stale;
+    # slips 5 (50 ms) and 6 (100 ms, the limit is inclusive) are answered.
+    step = NS // 20
+    loads = [k for k in range(10) if k not in (5, 6, 7)]
+    messages = []
+    for k in range(10):
+        stamp = T0 + k * step
+        rows = wheel_messages('front_left', [(stamp, -0.05 * k, 0.01 * k, 3000.0 + 100 * k,
+                                              None)], namespace='car')
+        load_row, slip_row = rows
+        if k in loads:
+            messages.append(load_row)
+        if k == 3:
+            slip_row = (slip_row[0], slip_row[1], stamp, slip(stamp, math.nan, 0.0))
+        messages.append(slip_row)
+    bag = write_messages(tmp_path / 'car', 'sqlite3', messages)
+    out = tmp_path / 'replayed'
+    done = run_tool('tire_force_replay', bag, out, '--attach', '--namespace', 'car',
+                    '--switch', '0.2:modified_dugoff')
+    assert done.returncode == 0, done.stderr
+    assert 'slips answered 8 of 8 expected (2 not answerable: invalid or stale), lost 0' \
+        in done.stdout
+    outputs, records = outputs_and_records(out, '/car')
+    assert [r['model'] for r in records] == ['dugoff', 'modified_dugoff']
+    assert records[0]['parameters']['mu0'] == 0.9
+    answered = [k for k in range(10) if k not in (3, 7)]
+    assert np.array_equal(outputs['front_left'].stamp, [T0 + k * step for k in answered])
+    for row, k in enumerate(answered):
+        fz = 3000.0 + 100 * (k if k in loads else 4)  # slips 5, 6: the load of stamp 4
+        model = make_model('dugoff', mu0=0.9) if k < 4 else make_model('modified_dugoff')
+        fx, fy, _ = model.forces(-0.05 * k, 0.01 * k, fz, 15.0)
+        assert outputs['front_left'].values['fx'][row] == pytest.approx(float(fx), rel=1e-12)
+        assert outputs['front_left'].values['fy'][row] == pytest.approx(float(fy), rel=1e-12)
+    report = tmp_path / 'report'
+    done = run_tool('tire_force_compare', out, '--namespace', 'car', '--reference',
+                    'recorded', '--out', report)
+    assert done.returncode == 0, done.stderr
+    check, = json.loads((report / 'metrics.json').read_text())['recorded_checks']
+    assert check['max_difference'] == 0.0 and check['compared'] == 8
+    assert 'excluded 1 of 10' in done.stderr and '1 slip messages without a fresh load' \
+        in done.stderr
+
+    # A bag without the node's wheel: the error lists what the bag has.
+    other = write_messages(tmp_path / 'other', 'sqlite3', wheel_messages(
+        'rear_left', [(T0, 0.0, 0.0, 3000.0, None)], namespace='car'))
+    done = run_tool('tire_force_replay', other, tmp_path / 'never', '--attach',
+                    '--namespace', 'car')
+    assert done.returncode == 1
+    assert "missing the node's input topics: /car/front_left/slip, /car/front_left/load" \
+        in done.stderr and '/car/rear_left/slip' in done.stderr
+    assert not (tmp_path / 'never').exists()
+
+
+@pytest.mark.parametrize('args, needle', [
+    (['{tmp}/missing', '{tmp}/out'], 'missing: no such file or directory'),
+    (['{bag}', '{bag}'], 'exists already; pass --overwrite'),
+    (['{bag}', '{tmp}/out', '--switch', '1:pacejka'], "unknown model 'pacejka'"),
+    (['{bag}', '{tmp}/out', '--switch', 'soon:dugoff'], 'expected T:MODEL'),
+    (['{bag}', '{tmp}/out', '--params-file', '{tmp}/none.yaml'], 'no such parameter file'),
+    (['{tmp}/empty', '{tmp}/out'], "missing the node's input topics"),
+])
+def test_bad_arguments_fail_before_starting(tmp_path, args, needle):
+    bag = make_drive_bag(tmp_path / 'drive', rate=10.0, duration=0.5)
+    write_messages(tmp_path / 'empty', 'sqlite3', [
+        ('/other', topics.WRENCH_STAMPED, T0, wheel_messages('w', [(T0, 0, 0, 1, None)])[0][3])])
+    done = run_tool('tire_force_replay', *[a.format(tmp=tmp_path, bag=bag) for a in args])
+    assert done.returncode == 1
+    assert done.stderr.startswith('tire_force_replay: error: ') and needle in done.stderr
+    assert done.stderr.count('\n') == 1
+    assert not (tmp_path / 'out').exists()

@@ -1,0 +1,111 @@
+"""The bag tools' command lines: help, tire_force_make_bag options, atomic outputs."""
+
+from pathlib import Path
+
+from bag_test_utils import run_tool
+import numpy as np
+import pytest
+from tire_force_node.bag import compare, decode, make_bag, scenarios, topics
+from tire_force_node.bag.store import BagReader
+
+TOOLS = ('tire_force_make_bag', 'tire_force_replay', 'tire_force_compare')
+
+
+@pytest.mark.parametrize('tool', TOOLS)
+def test_help(tool):
+    done = run_tool(tool, '--help')
+    assert done.returncode == 0 and f'usage: {tool}' in done.stdout
+
+
+def test_paper_bag_in_mcap_with_namespace_and_measured_topic(tmp_path):
+    out = tmp_path / 'paper'
+    done = run_tool('tire_force_make_bag', out, '--scenario', 'paper', '--storage', 'mcap',
+                    '--rate', '20', '--duration', '3', '--wheels', 'left,right',
+                    '--namespace', '/rig/', '--no-velocity', '--measured', 'modified_dugoff')
+    assert done.returncode == 0, done.stderr
+    # 60 samples x 2 wheels x (load, slip, measured_force) = 360 messages.
+    assert '360 messages' in done.stdout
+    with BagReader(out) as bag:
+        assert sorted(bag.topics) == sorted(topics.expected_topics(
+            '/rig', ['left', 'right'], ['slip', 'load', 'measured_force']))
+        assert bag.storage_readers()[0] == 'mcap'
+        loads = decode.read_topic(bag, '/rig/left/load', decode.KINDS['load'])
+    assert sorted(set(loads.values['normal_load'])) == [4000.0, 6000.0, 8000.0]
+
+
+@pytest.mark.parametrize('args, needle', [
+    (['--wheels', 'a,b,c'], 'the drive scenario has 4 wheels'),
+    (['--noise', '5'], 'give --measured MODEL'),
+    (['--rate', '-1'], '--rate must be a positive'),
+    (['--duration', '0.01'], 'need 2+'),
+    (['--wheels', 'a,a,b,c'], 'distinct wheel names'),
+])
+def test_bad_options(tmp_path, capsys, args, needle):
+    assert make_bag.main([str(tmp_path / 'out'), *args]) == 1
+    err = capsys.readouterr().err
+    assert err.startswith('tire_force_make_bag: error: ') and needle in err
+    assert not (tmp_path / 'out').exists()
+
+
+def test_unknown_model_is_a_usage_error(tmp_path, capsys):
+    with pytest.raises(SystemExit) as exit_:
+        make_bag.main([str(tmp_path / 'out'), '--measured', 'pacejka'])
+    assert exit_.value.code == 2 and 'invalid choice' in capsys.readouterr().err
+
+
+def test_existing_outputs_need_overwrite_and_must_be_bags(tmp_path, capsys):
+    out = tmp_path / 'bag'
+    assert make_bag.main([str(out), '--rate', '10', '--duration', '1']) == 0
+    before = (out / 'metadata.yaml').read_text()
+    assert make_bag.main([str(out), '--rate', '10', '--duration', '1']) == 1
+    assert 'exists already; pass --overwrite' in capsys.readouterr().err
+    assert make_bag.main([str(out), '--rate', '20', '--duration', '1', '--overwrite']) == 0
+    assert (out / 'metadata.yaml').read_text() != before
+    with BagReader(out) as bag:
+        assert bag.counts['/front_left/slip'] == 20
+    (tmp_path / 'notes').mkdir()
+    assert make_bag.main([str(tmp_path / 'notes'), '--overwrite']) == 1
+    assert 'is not a bag' in capsys.readouterr().err
+    assert [p.name for p in tmp_path.iterdir() if p.name.startswith('.')] == []
+
+
+def test_a_failure_mid_write_leaves_nothing_half_written(tmp_path, capsys, monkeypatch):
+    out = tmp_path / 'bag'
+    assert make_bag.main([str(out), '--rate', '10', '--duration', '1']) == 0
+    original = make_bag.write_bag
+
+    def failing(path, *args, **kwargs):
+        original(path, *args, **kwargs)  # a complete bag in the staging folder...
+        raise OSError(28, 'No space left on device')  # ...then the disk fills up
+    monkeypatch.setattr(make_bag, 'write_bag', failing)
+    assert make_bag.main([str(out), '--rate', '50', '--duration', '1', '--overwrite']) == 1
+    assert 'No space left on device' in capsys.readouterr().err
+    with BagReader(out) as bag:  # the previous bag, intact
+        assert bag.counts['/front_left/slip'] == 10
+    assert sorted(p.name for p in tmp_path.iterdir()) == ['bag']
+
+
+def test_a_failing_plot_keeps_the_previous_report(tmp_path, capsys, monkeypatch):
+    bag = tmp_path / 'bag'
+    assert make_bag.main([str(bag), '--rate', '10', '--duration', '1']) == 0
+    report = tmp_path / 'report'
+    assert compare.main([str(bag), '--out', str(report), '--models', 'dugoff']) == 0
+    before = {p.name: p.read_bytes() for p in report.iterdir()}
+
+    def broken(*args, **kwargs):
+        raise OSError(5, 'Input/output error')
+    monkeypatch.setattr('tire_force_node.bag.report.plot_errors', broken)
+    assert compare.main([str(bag), '--out', str(report), '--models', 'mf61']) == 1
+    assert {p.name: p.read_bytes() for p in report.iterdir()} == before
+    assert sorted(p.name for p in tmp_path.iterdir()) == ['bag', 'report']
+
+
+def test_drive_bag_reads_back_like_the_scenario(tmp_path):
+    assert make_bag.main([str(tmp_path / 'bag'), '--rate', '25', '--duration', '2',
+                          '--seed', '9']) == 0
+    expected = scenarios.drive(topics.DEFAULT_WHEELS, 25.0, 2.0, seed=9)
+    with BagReader(Path(tmp_path / 'bag')) as bag:
+        for series in expected:
+            data = decode.read_topic(bag, f'/{series.wheel}/velocity',
+                                     decode.KINDS['velocity'])
+            assert np.array_equal(data.values['speed'], series.speed)

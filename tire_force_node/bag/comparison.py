@@ -1,0 +1,314 @@
+"""
+The offline comparison: every model evaluated on a bag's recorded inputs, against a reference.
+
+``load_bag`` reads one bag (inputs paired as the node pairs them, the reference topic, the
+node's recorded outputs and the replay's record of the active model); ``evaluate`` stacks
+the samples of all bags, evaluates each model once over all of them (vectorized) and
+computes the metrics per wheel and over all wheels. The reference is a model (any name or
+variant), ``measured`` (``W/measured_force``) or ``recorded`` (the node's ``W/force``),
+matched to the samples by stamp. When the bag holds the node's outputs, they are checked
+against the offline evaluation of the model that was active at each stamp.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+import json
+import math
+from pathlib import Path
+from typing import Any, Dict, List, Mapping, Optional, Sequence, Tuple
+
+import numpy as np
+from tire_force_node.bag import topics
+from tire_force_node.bag.decode import KINDS, read_topics, TOPIC_KINDS, TopicData
+from tire_force_node.bag.errors import BagError
+from tire_force_node.bag.metrics import (component, COMPONENTS, error_stats,
+                                         linear_region)
+from tire_force_node.bag.samples import match_stamps, pair_inputs, WheelSamples
+from tire_force_node.bag.store import BagReader, deserialize, reading
+from tire_force_node.models import ForceResult, make_model, MODEL_NAMES, TireModel
+
+MEASURED = 'measured'
+RECORDED = 'recorded'
+#: Columns of a force topic, in conversion.wrench_from_msg order.
+FORCE_COLUMNS = ('fx', 'fy', 'fz', 'mz')
+
+
+@dataclass(frozen=True)
+class ModelRecord:
+    """The node's model from ``from_stamp_ns`` on, as the replay recorded it."""
+
+    from_stamp_ns: int
+    model: str
+    parameters: Mapping[str, Any]
+    speed: Optional[float] = None
+    load_timeout: Optional[float] = None
+
+    def build(self) -> TireModel:
+        """Return the model with the node's parameter values."""
+        return make_model(self.model, **dict(self.parameters))
+
+
+@dataclass
+class BagInputs:
+    """What one bag gives the comparison."""
+
+    path: Path
+    wheels: List[str]
+    samples: Dict[str, WheelSamples]
+    #: Per wheel: (index of the reference message for each sample or -1, reference data).
+    reference: Dict[str, Tuple[np.ndarray, TopicData]] = field(default_factory=dict)
+    recorded: Dict[str, TopicData] = field(default_factory=dict)
+    records: List[ModelRecord] = field(default_factory=list)
+    topics: Dict[str, TopicData] = field(default_factory=dict)
+
+
+def parse_model_records(path: Path, messages: Sequence[bytes]) -> List[ModelRecord]:
+    """Return the replay's model records (std_msgs/String holding JSON), by stamp."""
+    records = []
+    for raw in messages:
+        with reading(path, topics.MODEL_RECORD_TOPIC):
+            text = deserialize(raw, topics.STRING).data
+        try:
+            item = json.loads(text)
+            records.append(ModelRecord(int(item['from_stamp_ns']), str(item['model']),
+                                       dict(item.get('parameters', {})),
+                                       item.get('speed'), item.get('load_timeout')))
+        except (ValueError, KeyError, TypeError) as error:
+            raise BagError(path, f'bad model record {text[:80]!r}: {error}',
+                           topics.MODEL_RECORD_TOPIC) from None
+    return sorted(records, key=lambda r: r.from_stamp_ns)
+
+
+def load_bag(path: Path, reference: str, namespace: str = '',
+             wheels: Optional[Sequence[str]] = None, speed: float = 15.0,
+             load_timeout: float = 0.1, fast: bool = True) -> BagInputs:
+    """
+    Read one bag for the comparison; raise ``BagError`` naming the file and topic.
+
+    ``speed`` and ``load_timeout`` are the node's parameters used to pair the inputs,
+    unless the bag's model record (made by the replay) gives the node's own values.
+    """
+    with BagReader(path) as bag:
+        found = topics.wheels_in(list(bag.topics), namespace)
+        chosen = list(wheels or found or topics.DEFAULT_WHEELS)
+        kinds = ['slip', 'load']
+        if reference == MEASURED:
+            kinds.append('measured_force')
+        if reference == RECORDED:
+            kinds.append('force')
+        bag.require(topics.expected_topics(namespace, chosen, kinds),
+                    'the expected topics')
+        optional = [kind for kind in ('velocity', 'force') if kind not in kinds]
+        wanted = {topic: KINDS[TOPIC_KINDS[kind]]
+                  for kind in kinds + optional for wheel in chosen
+                  for topic in [topics.wheel_topic(namespace, wheel, kind)]
+                  if topic in bag.topics}
+        data = read_topics(bag, wanted, fast, f'reading {path.name}')
+        records = []
+        if topics.MODEL_RECORD_TOPIC in bag.topics:
+            bag.require_type(topics.MODEL_RECORD_TOPIC, topics.STRING)
+            records = parse_model_records(
+                path, [raw for _, _, raw in bag.messages([topics.MODEL_RECORD_TOPIC])])
+    if records and records[0].speed is not None:
+        speed = float(records[0].speed)
+    if records and records[0].load_timeout is not None:
+        load_timeout = float(records[0].load_timeout)
+    inputs = BagInputs(path, chosen, {}, records=records, topics=data)
+    for wheel in chosen:
+        def topic(kind: str) -> Optional[TopicData]:
+            return data.get(topics.wheel_topic(namespace, wheel, kind))
+        inputs.samples[wheel] = pair_inputs(wheel, topic('slip'), topic('load'),
+                                            topic('velocity'), load_timeout, speed)
+        source = {MEASURED: 'measured_force', RECORDED: 'force'}.get(reference)
+        if source:
+            inputs.reference[wheel] = (match_stamps(inputs.samples[wheel], topic(source)),
+                                       topic(source))
+        if topic('force') is not None:
+            inputs.recorded[wheel] = topic('force')
+    return inputs
+
+
+@dataclass
+class WheelSeries:
+    """One wheel's samples from every bag, with each model's forces and the reference."""
+
+    wheel: str
+    bag: np.ndarray          # index into Comparison.bags, per sample
+    samples: WheelSamples
+    forces: Dict[str, ForceResult]
+    reference: Dict[str, np.ndarray]   # fx, fy, mz; NaN where a sample has none
+    has_reference: np.ndarray
+    linear: Dict[str, np.ndarray]
+
+
+@dataclass
+class Comparison:
+    """Everything the report shows."""
+
+    bags: List[Path]
+    reference: str
+    labels: List[str]
+    wheels: List[str]
+    series: Dict[str, WheelSeries]
+    rows: List[Dict[str, Any]]
+    recorded_checks: List[Dict[str, Any]]
+    notes: List[str]
+    records: Dict[str, List[ModelRecord]]
+
+
+def _stack(wheel: str, parts: Sequence[WheelSamples]) -> WheelSamples:
+    def cat(name: str) -> np.ndarray:
+        return np.concatenate([getattr(p, name) for p in parts])
+    return WheelSamples(wheel, cat('stamp'), cat('slip_ratio'), cat('slip_angle'),
+                        cat('camber'), cat('normal_load'), cat('speed'),
+                        sum(p.stale for p in parts))
+
+
+def _reference_forces(bags: Sequence[BagInputs], wheel: str, reference: str,
+                      reference_model: Optional[TireModel],
+                      samples: WheelSamples) -> Tuple[Dict[str, np.ndarray], np.ndarray]:
+    """Return the reference (fx, fy, mz; NaN where none) and the mask of samples with one."""
+    if reference_model is not None:
+        forces = reference_model.forces(samples.slip_ratio, samples.slip_angle,
+                                        samples.normal_load, samples.speed, samples.camber)
+        return {c: component(forces, c) for c in COMPONENTS}, np.ones(len(samples), bool)
+    values = {c: [] for c in COMPONENTS}
+    for bag in bags:
+        if wheel not in bag.samples:
+            continue
+        index, data = bag.reference[wheel]
+        for name in COMPONENTS:
+            column = np.full(index.size, np.nan)
+            column[index >= 0] = data.values[name][index[index >= 0]]
+            values[name].append(column)
+    stacked = {name: np.concatenate(parts) for name, parts in values.items()}
+    return stacked, ~np.isnan(stacked['fx'])
+
+
+def evaluate(bags: Sequence[BagInputs], models: Mapping[str, TireModel],
+             reference: str, reference_model: Optional[TireModel] = None) -> Comparison:
+    """Evaluate ``models`` ({label: model}) on all bags' samples against ``reference``."""
+    wheels: List[str] = []
+    for bag in bags:
+        wheels.extend(w for w in bag.wheels if w not in wheels)
+    comparison = Comparison([b.path for b in bags], reference, list(models), wheels, {},
+                            [], [], [], {str(b.path): b.records for b in bags})
+    for wheel in wheels:
+        parts = [(i, b.samples[wheel]) for i, b in enumerate(bags) if wheel in b.samples]
+        samples = _stack(wheel, [p for _, p in parts])
+        bag_index = np.concatenate([np.full(len(p), i) for i, p in parts])
+        forces = {label: model.forces(samples.slip_ratio, samples.slip_angle,
+                                      samples.normal_load, samples.speed, samples.camber)
+                  for label, model in models.items()}
+        ref, has_ref = _reference_forces(bags, wheel, reference, reference_model, samples)
+        linear = {label: linear_region(models[label], forces[label], samples.normal_load,
+                                       samples.speed, samples.camber) for label in models}
+        comparison.series[wheel] = WheelSeries(wheel, bag_index, samples, forces, ref,
+                                               has_ref, linear)
+    comparison.rows = _rows(comparison)
+    comparison.recorded_checks = [check for bag in bags for check in recorded_check(bag)]
+    comparison.notes = _notes(bags, comparison)
+    return comparison
+
+
+def _rows(comparison: Comparison) -> List[Dict[str, Any]]:
+    """Return the metric rows: per wheel, then over all wheels, per model and component."""
+    rows = []
+    scopes = [(w, [w]) for w in comparison.wheels] + [('all', comparison.wheels)]
+    for scope, wheels in scopes:
+        for label in comparison.labels:
+            picked = [comparison.series[w] for w in wheels]
+            linear = np.concatenate([s.linear[label][s.has_reference] for s in picked])
+            for name in COMPONENTS:
+                model = np.concatenate([component(s.forces[label], name)[s.has_reference]
+                                        for s in picked])
+                ref = np.concatenate([s.reference[name][s.has_reference] for s in picked])
+                stats = error_stats(model, ref)
+                rows.append({'scope': scope, 'model': label, 'component': name,
+                             **stats.as_dict(),
+                             'linear_share': float(np.mean(linear)) if linear.size
+                             else math.nan})
+    return rows
+
+
+def recorded_check(bag: BagInputs) -> List[Dict[str, Any]]:
+    """
+    Compare the node's recorded outputs with the offline evaluation of its active model.
+
+    The active model at each stamp comes from the replay's model record; without one, the
+    single model that matches the outputs best is named. Returns one entry per wheel.
+    """
+    checks = []
+    for wheel, outputs in bag.recorded.items():
+        samples = bag.samples[wheel]
+        index = match_stamps(samples, outputs)
+        answered = index >= 0
+        got = {name: outputs.values[name][index[answered]] for name in FORCE_COLUMNS}
+        chosen = samples.select(answered)
+        if bag.records:
+            starts = np.array([r.from_stamp_ns for r in bag.records])
+            active = np.maximum(np.searchsorted(starts, chosen.stamp, side='right') - 1, 0)
+            expected = {name: np.empty(len(chosen)) for name in FORCE_COLUMNS}
+            used = []
+            for number, record in enumerate(bag.records):
+                mask = active == number
+                if mask.any():
+                    part = _node_outputs(record.build(), chosen.select(mask))
+                    for name in FORCE_COLUMNS:
+                        expected[name][mask] = part[name]
+                    used.append(record.model)
+            source = 'model record'
+        else:
+            best = _best_single_model(chosen, got)
+            expected, used, source = best[1], [best[0]], 'best single model (no record)'
+        difference = max((float(np.max(np.abs(got[n] - expected[n]))) for n in FORCE_COLUMNS),
+                         default=0.0) if len(chosen) else math.nan
+        checks.append({'bag': str(bag.path), 'wheel': wheel, 'outputs': len(outputs),
+                       'compared': int(np.count_nonzero(answered)),
+                       'unanswered': int(np.count_nonzero(~answered)),
+                       'unmatched': len(outputs) - int(np.unique(index[answered]).size),
+                       'models': list(dict.fromkeys(used)), 'source': source,
+                       'max_difference': difference})
+    return checks
+
+
+def _node_outputs(model: TireModel, samples: WheelSamples) -> Dict[str, np.ndarray]:
+    """Return what the node publishes for ``samples``: Fx, Fy, max(Fz, 0), Mz."""
+    forces = model.forces(samples.slip_ratio, samples.slip_angle, samples.normal_load,
+                          samples.speed, samples.camber)
+    return {'fx': forces.fx, 'fy': forces.fy, 'fz': np.maximum(samples.normal_load, 0.0),
+            'mz': forces.mz}
+
+
+def _best_single_model(samples: WheelSamples, got: Mapping[str, np.ndarray]
+                       ) -> Tuple[str, Dict[str, np.ndarray]]:
+    best = None
+    for name in MODEL_NAMES:
+        expected = _node_outputs(make_model(name), samples)
+        worst = max(float(np.max(np.abs(got[n] - expected[n]), initial=0.0))
+                    for n in FORCE_COLUMNS)
+        if best is None or worst < best[0]:
+            best = (worst, name, expected)
+    return best[1], best[2]
+
+
+def _notes(bags: Sequence[BagInputs], comparison: Comparison) -> List[str]:
+    """Return one line per thing the reader should know: exclusions, stale slips, gaps."""
+    notes = []
+    for bag in bags:
+        for data in bag.topics.values():
+            if data.excluded:
+                notes.append(f'{bag.path}: topic {data.topic}: excluded {data.excluded} of '
+                             f'{data.total} messages ({data.reason})')
+        for wheel, samples in bag.samples.items():
+            if samples.stale:
+                notes.append(f'{bag.path}: wheel {wheel}: {samples.stale} slip messages '
+                             'without a fresh load (no sample, as the node would skip them)')
+            if wheel in bag.reference:
+                missing = int(np.count_nonzero(bag.reference[wheel][0] < 0))
+                if missing:
+                    notes.append(f'{bag.path}: wheel {wheel}: {missing} samples without a '
+                                 f'{comparison.reference} message of the same stamp (left '
+                                 'out of the errors)')
+    return notes

@@ -1,0 +1,573 @@
+"""
+``tire_force_replay``: play a bag's input topics into a live tire_force_node and record it.
+
+The inputs (``W/load``, ``W/velocity``, ``W/slip`` of every wheel of the node) are sent in
+header-stamp order, loads and speeds before the slips of the same stamp, as the bag's own
+CDR bytes. The tool starts the node (``--params-file``) or talks to a running one
+(``--attach``). ``--rate R`` paces the sending at R times the recorded timing; ``--rate 0``
+(the default) sends as fast as the node answers. Either way a wheel sends its next stamp
+only once the node answered its last slip, so nothing overflows the node's input queues
+and each slip meets the load sent with it. ``--switch
+T:MODEL`` sets the node's ``model`` parameter through its SetParameters service once every
+slip before bag time T (s from the first stamp) is answered.
+
+OUT gets the inputs sent, the node's ``W/force`` outputs (logged at the log time of the slip
+each answers) and ``/tire_force_replay/active_model``: the node's model and its parameters
+(JSON, read back through GetParameters) from each stamp on, which ``tire_force_compare``
+follows. The tool predicts with the node's own rules which slips get an answer (valid
+values, a fresh load) and prints the slips sent, answered, expected and lost. This is the
+only module of the bag tools that needs rclpy.
+"""
+
+from __future__ import annotations
+
+import argparse
+from dataclasses import dataclass, field
+import json
+import os
+from pathlib import Path
+import shutil
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+from typing import Any, Dict, List, Optional, Sequence, Tuple
+
+from geometry_msgs.msg import TwistStamped, Vector3Stamped, WrenchStamped
+from rcl_interfaces.srv import GetParameters, ListParameters, SetParameters
+import rclpy
+from rclpy.executors import SingleThreadedExecutor
+from rclpy.node import Node
+from rclpy.parameter import Parameter, parameter_value_to_python
+from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy
+from rclpy.signals import SignalHandlerOptions
+from tire_force_node import conversion
+from tire_force_node.bag import topics
+from tire_force_node.bag.errors import BagError, fail, ToolError, warn
+from tire_force_node.bag.progress import progress
+from tire_force_node.bag.store import (atomic_directory, BagReader, BagWriter,
+                                       check_output_dir, deserialize, reading, serialize,
+                                       STRING_CLASS)
+from tire_force_node.models import MODEL_NAMES
+from tire_force_node.wheel_inputs import WheelInputs
+
+TOOL = 'tire_force_replay'
+NODE_EXECUTABLE = 'tire_force_node'
+#: Sending order of the inputs of one stamp: the node must hold the load before the slip.
+KIND_ORDER = {'load': 0, 'velocity': 1, 'slip': 2}
+MESSAGE_CLASSES = {'slip': Vector3Stamped, 'load': WrenchStamped, 'velocity': TwistStamped}
+SPIN_S = 0.005
+#: Exit code when the replay finished but expected answers never came.
+EXIT_LOST = 3
+
+
+@dataclass
+class Input:
+    """One input message to send: where, its bag log time, bytes, and what it carries."""
+
+    topic: str
+    wheel: str
+    kind: str
+    log_time: int
+    stamp: int
+    raw: bytes
+    value: Any = None   # conversion result, None when the node will not answer it
+    stale: bool = False  # a valid slip the node will find without a fresh load
+
+
+@dataclass
+class Group:
+    """The inputs of one header stamp, in sending order."""
+
+    stamp: int
+    inputs: List[Input] = field(default_factory=list)
+
+
+@dataclass
+class Stats:
+    """Counts of the replay."""
+
+    sent: Dict[str, int] = field(default_factory=lambda: dict.fromkeys(KIND_ORDER, 0))
+    expected: int = 0
+    answered: int = 0
+    lost: int = 0
+    unexpected: int = 0
+    behind_s: float = 0.0
+
+
+def read_inputs(bag: BagReader, namespace: str, wheels: Sequence[str]) -> List[Group]:
+    """Return the bag's inputs for ``wheels`` grouped by stamp, in sending order."""
+    expected = topics.expected_topics(namespace, wheels, ['slip', 'load'])
+    bag.require(expected, "the node's input topics")
+    wanted: Dict[str, Tuple[str, str]] = {}
+    for wheel in wheels:
+        for kind in topics.INPUTS:
+            topic = topics.wheel_topic(namespace, wheel, kind)
+            if topic in bag.topics:
+                bag.require_type(topic, topics.TOPIC_TYPES[kind])
+                wanted[topic] = (wheel, kind)
+    readers = {'slip': conversion.slip_from_msg, 'load': conversion.load_from_msg,
+               'velocity': conversion.speed_from_msg}
+    inputs = []
+    for topic, log_time, raw in bag.messages(list(wanted)):
+        wheel, kind = wanted[topic]
+        with reading(bag.path, topic):
+            message = deserialize(raw, topics.TOPIC_TYPES[kind])
+        stamp = message.header.stamp.sec * conversion.NS_PER_S + message.header.stamp.nanosec
+        try:
+            value = readers[kind](message)
+        except conversion.InputError:
+            value = None
+        inputs.append(Input(topic, wheel, kind, log_time, stamp, bytes(raw), value))
+    order = {wheel: i for i, wheel in enumerate(wheels)}
+    inputs.sort(key=lambda m: (m.stamp, KIND_ORDER[m.kind], order[m.wheel]))
+    groups: List[Group] = []
+    for item in inputs:
+        if not groups or groups[-1].stamp != item.stamp:
+            groups.append(Group(item.stamp))
+        groups[-1].inputs.append(item)
+    return groups
+
+
+def expected_answers(groups: Sequence[Group], load_timeout_s: float) -> None:
+    """Mark the slips the node will answer, with the node's own freshness rule."""
+    timeout_ns = int(round(load_timeout_s * conversion.NS_PER_S))
+    state: Dict[str, WheelInputs] = {}
+    for group in groups:
+        for item in group.inputs:
+            wheel = state.setdefault(item.wheel, WheelInputs())
+            if item.value is None:
+                continue
+            if item.kind == 'load':
+                wheel.set_load(item.stamp, 0, item.value[1])
+            elif item.kind == 'slip' and wheel.fresh_load(item.stamp, 0, timeout_ns) is None:
+                item.value, item.stale = None, True  # the node stays silent
+
+
+def parse_switches(specs: Sequence[str], duration_s: float) -> List[Tuple[float, str]]:
+    """Return [(T s, model)] sorted, from ``T:MODEL`` texts; raise ``ToolError``."""
+    switches = []
+    for spec in specs:
+        when, sep, model = spec.partition(':')
+        try:
+            at = float(when)
+        except ValueError:
+            at = float('nan')
+        if not sep or not (0.0 <= at <= duration_s):
+            raise ToolError(f'--switch {spec!r}: expected T:MODEL with T in [0, '
+                            f'{duration_s:.3f}] s (bag time from the first stamp)')
+        if model not in MODEL_NAMES:
+            raise ToolError(f'--switch {spec!r}: unknown model {model!r}; valid: '
+                            f'{", ".join(MODEL_NAMES)}')
+        switches.append((at, model))
+    return sorted(switches)
+
+
+class NodeProcess:
+    """A tire_force_node started for the replay; stopped with SIGINT on exit."""
+
+    def __init__(self, params_file: Optional[Path], name: str, namespace: str) -> None:
+        """Start the node executable with ``params_file`` under ``namespace``/``name``."""
+        executable = shutil.which(NODE_EXECUTABLE, path=str(Path(sys.executable).parent)) \
+            or shutil.which(NODE_EXECUTABLE)
+        if executable is None:
+            raise ToolError(f'cannot find the {NODE_EXECUTABLE} executable')
+        command = [executable, '--ros-args', '-r', f'__node:={name}']
+        if namespace:
+            command += ['-r', f'__ns:={namespace}']
+        if params_file is not None:
+            command += ['--params-file', str(params_file)]
+        self.log = tempfile.TemporaryFile(mode='w+')
+        self.process = subprocess.Popen(command, stdout=self.log, stderr=subprocess.STDOUT)
+
+    def check_alive(self) -> None:
+        """Raise ``ToolError`` with the node's last log lines if it has exited."""
+        if self.process.poll() is not None:
+            raise ToolError(f'{NODE_EXECUTABLE} exited with code {self.process.returncode}: '
+                            f'{self.tail()}')
+
+    def tail(self) -> str:
+        """Return the last lines the node printed, on one line."""
+        self.log.seek(0)
+        return ' | '.join(self.log.read().strip().splitlines()[-3:])
+
+    def stop(self) -> None:
+        """Stop the node: SIGINT, then SIGKILL if it has not exited after 10 s."""
+        if self.process.poll() is None:
+            self.process.send_signal(signal.SIGINT)
+            try:
+                self.process.wait(timeout=10.0)
+            except subprocess.TimeoutExpired:
+                self.process.kill()
+                self.process.wait()
+        self.log.close()
+
+
+class Player:
+    """The replay's rclpy node: parameter clients, input publishers, output recorder."""
+
+    def __init__(self, context: Any, node_name: str, namespace: str) -> None:
+        """Create the node and the parameter clients of the node ``namespace/node_name``."""
+        self.node = Node('tire_force_replay', namespace=namespace or '/', context=context)
+        self.executor = SingleThreadedExecutor(context=context)
+        self.executor.add_node(self.node)
+        self.target = f'{namespace}/{node_name}'
+        self.set_client = self.node.create_client(SetParameters,
+                                                  f'{self.target}/set_parameters')
+        self.get_client = self.node.create_client(GetParameters,
+                                                  f'{self.target}/get_parameters')
+        self.list_client = self.node.create_client(ListParameters,
+                                                   f'{self.target}/list_parameters')
+        self.publishers: Dict[Tuple[str, str], Any] = {}
+        self.subscriptions: List[Any] = []
+        self.received: List[Tuple[str, bytes]] = []
+
+    def open_topics(self, wheels: Sequence[str], kinds: Sequence[str]) -> None:
+        """Create the input publishers of ``kinds`` and the ``W/force`` recorders."""
+        reliable = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1000,
+                              reliability=ReliabilityPolicy.RELIABLE)
+        self.publishers = {(wheel, kind): self.node.create_publisher(
+            MESSAGE_CLASSES[kind], f'{wheel}/{kind}', reliable)
+            for wheel in wheels for kind in kinds}
+        self.subscriptions = [self.node.create_subscription(
+            WrenchStamped, f'{wheel}/force', lambda raw, w=wheel: self.received.append((w, raw)),
+            reliable, raw=True) for wheel in wheels]
+
+    def services_ready(self) -> bool:
+        """Say whether the node's parameter services answer."""
+        return all(c.service_is_ready() for c in (self.set_client, self.get_client,
+                                                  self.list_client))
+
+    def topics_matched(self) -> bool:
+        """Say whether every input has a subscriber and every output a publisher."""
+        return (all(p.get_subscription_count() > 0 for p in self.publishers.values())
+                and all(s.get_publisher_count() > 0 for s in self.subscriptions))
+
+    def spin(self, seconds: float = SPIN_S) -> None:
+        """Process callbacks for up to ``seconds``."""
+        self.executor.spin_once(timeout_sec=seconds)
+
+    def wait_for(self, predicate: Any, timeout_s: float, what: str,
+                 node: Optional[NodeProcess] = None) -> None:
+        """Spin until ``predicate()``; raise ``ToolError`` naming ``what`` on timeout."""
+        deadline = time.monotonic() + timeout_s
+        while not predicate():
+            if node is not None:
+                node.check_alive()
+            if time.monotonic() > deadline:
+                raise ToolError(f'{self.target}: no {what} within {timeout_s:g} s')
+            self.spin(0.02)
+
+    def call(self, client: Any, request: Any, timeout_s: float) -> Any:
+        """Call a service and return its response; raise ``ToolError`` on timeout."""
+        future = client.call_async(request)
+        self.wait_for(future.done, timeout_s, f'answer from {client.srv_name}')
+        return future.result()
+
+    def get(self, names: Sequence[str], timeout_s: float) -> Dict[str, Any]:
+        """Return the node's parameters ``names`` as Python values."""
+        response = self.call(self.get_client, GetParameters.Request(names=list(names)),
+                             timeout_s)
+        return {n: parameter_value_to_python(v) for n, v in zip(names, response.values)}
+
+    def model_parameters(self, model: str, timeout_s: float) -> Dict[str, Any]:
+        """Return the node's values of every parameter of ``model``, by parameter name."""
+        request = ListParameters.Request(prefixes=[model], depth=0)
+        names = [n for n in self.call(self.list_client, request, timeout_s).result.names
+                 if n.startswith(model + '.')]
+        values = self.get(names, timeout_s) if names else {}
+        return {name[len(model) + 1:]: value for name, value in values.items()}
+
+    def set_model(self, model: str, timeout_s: float) -> None:
+        """Set the node's ``model`` parameter; raise ``ToolError`` with its reason if refused."""
+        parameter = Parameter('model', Parameter.Type.STRING, model).to_parameter_msg()
+        response = self.call(self.set_client, SetParameters.Request(parameters=[parameter]),
+                             timeout_s)
+        result = response.results[0]
+        if not result.successful:
+            raise ToolError(f'{self.target}: model {model!r} refused: {result.reason}')
+
+    def destroy(self) -> None:
+        """Destroy the node and its executor."""
+        self.executor.remove_node(self.node)
+        self.node.destroy_node()
+        self.executor.shutdown()
+
+
+def record_message(model: str, parameters: Dict[str, Any], speed: float,
+                   load_timeout: float, from_stamp: int) -> bytes:
+    """Return the CDR bytes of an active-model record (std_msgs/String of JSON)."""
+    text = json.dumps({'from_stamp_ns': int(from_stamp), 'model': model,
+                       'parameters': parameters, 'speed': speed,
+                       'load_timeout': load_timeout}, sort_keys=True)
+    return serialize(STRING_CLASS(data=text))
+
+
+class Replay:
+    """
+    One replay of a bag through a node into an output bag, with per-wheel flow control.
+
+    A wheel sends the inputs of its next stamp only once the node has answered its last
+    slip (or that answer timed out and is counted lost). The node takes each wheel's
+    inputs in order, so every slip meets exactly the load and speed sent before it, and its
+    input queues never hold more than one stamp. A slip the node will find stale has no
+    answer to wait for: a parameter-service round trip stands in for it (the executor
+    serves ready subscriptions before services), so the next load cannot overtake it.
+    A slip the node rejects (NaN, bad stamp) needs no wait: no load changes that.
+    """
+
+    def __init__(self, args: argparse.Namespace, player: Player, writer: BagWriter,
+                 stats: Stats) -> None:
+        """Hold the run's state."""
+        self.args, self.player, self.writer, self.stats = args, player, writer, stats
+        self.pending: Dict[Tuple[str, int], List[Input]] = {}
+        self.deadline: Dict[str, float] = {}
+        self.barriers: Dict[str, Any] = {}
+
+    def collect(self) -> None:
+        """Write the outputs received so far, matched to the slips they answer."""
+        received, self.player.received = self.player.received, []
+        for wheel, raw in received:
+            message = deserialize(raw, topics.WRENCH_STAMPED)
+            stamp = message.header.stamp.sec * conversion.NS_PER_S + \
+                message.header.stamp.nanosec
+            waiting = self.pending.get((wheel, stamp))
+            if waiting:
+                log_time = waiting.pop(0).log_time
+                self.stats.answered += 1
+                if not waiting:
+                    del self.pending[(wheel, stamp)]
+            else:
+                self.stats.unexpected += 1
+                log_time = stamp
+            self.writer.write(topics.wheel_topic(self.args.namespace, wheel, 'force'),
+                              log_time, bytes(raw))
+
+    def waiting(self, wheel: str) -> bool:
+        """Say whether ``wheel`` waits for an answer; count a timed-out one lost."""
+        keys = [key for key in self.pending if key[0] == wheel]
+        barrier = self.barriers.get(wheel)
+        if (keys or barrier is not None) and time.monotonic() > self.deadline[wheel]:
+            for key in keys:
+                self.stats.lost += len(self.pending.pop(key))
+            self.barriers.pop(wheel, None)
+            return False
+        if barrier is not None and barrier.done():
+            del self.barriers[wheel]
+            barrier = None
+        return bool(keys) or barrier is not None
+
+    def send(self, wheel: str, inputs: Sequence[Input]) -> None:
+        """Publish one wheel's inputs of one stamp and note the answers expected."""
+        for item in inputs:
+            self.player.publishers[(item.wheel, item.kind)].publish(item.raw)
+            self.writer.write(item.topic, item.log_time, item.raw)
+            self.stats.sent[item.kind] += 1
+            if item.kind == 'slip' and item.value is not None:
+                self.pending.setdefault((wheel, item.stamp), []).append(item)
+                self.stats.expected += 1
+            elif item.stale:
+                self.barriers[wheel] = self.player.get_client.call_async(
+                    GetParameters.Request(names=['model']))
+        self.deadline[wheel] = time.monotonic() + self.args.timeout
+
+    def drain(self, node: Optional[NodeProcess]) -> None:
+        """Spin until no wheel waits for an answer."""
+        self.collect()
+        while any(self.waiting(wheel) for wheel in {key[0] for key in self.pending}
+                  | set(self.barriers)):
+            if node is not None:
+                node.check_alive()
+            self.player.spin()
+            self.collect()
+
+
+def _check_arguments(args: argparse.Namespace) -> List[Tuple[float, str]]:
+    """Check the options before anything starts; return the parsed ``--switch`` list."""
+    check_output_dir(args.out, args.overwrite, 'metadata.yaml', 'a bag')
+    if not (args.rate >= 0.0 and args.rate < float('inf')):
+        raise ToolError(f'--rate must be 0 (as fast as the node answers) or a positive '
+                        f'factor of the recorded timing, got {args.rate}')
+    if args.attach and args.params_file is not None:
+        raise ToolError('--attach talks to a running node: --params-file does not apply')
+    if args.params_file is not None and not args.params_file.is_file():
+        raise ToolError(f'{args.params_file}: no such parameter file')
+    args.namespace = topics.normalize_namespace(args.namespace)
+    return parse_switches(args.switch, float('inf'))
+
+
+def run(args: argparse.Namespace) -> Stats:
+    """Run the replay described by ``args``; return its counts."""
+    _check_arguments(args)
+    namespace = args.namespace
+    with BagReader(args.input) as bag:
+        if not topics.wheels_in(list(bag.topics), namespace):
+            bag.require(topics.expected_topics(namespace, topics.DEFAULT_WHEELS,
+                                               ['slip', 'load']), "the node's input topics")
+        context = rclpy.Context()
+        rclpy.init(context=context, signal_handler_options=SignalHandlerOptions.NO)
+        node = player = None
+        try:
+            node = None if args.attach else NodeProcess(args.params_file, args.node_name,
+                                                        namespace)
+            player = Player(context, args.node_name, namespace)
+            player.wait_for(player.services_ready, args.discovery_timeout,
+                            'parameter services', node)
+            settings = player.get(['wheels', 'model', 'speed', 'load_timeout'],
+                                  args.timeout)
+            wheels = list(settings['wheels'])
+            groups = read_inputs(bag, namespace, wheels)
+            kinds = [k for k in topics.INPUTS if any(
+                topics.wheel_topic(namespace, w, k) in bag.topics for w in wheels)]
+            player.open_topics(wheels, kinds)
+            player.wait_for(player.topics_matched, args.discovery_timeout,
+                            'input subscriptions and force publishers', node)
+            return _play(args, player, node, groups, settings, bag, wheels)
+        finally:
+            if player is not None:
+                player.destroy()
+            if node is not None:
+                node.stop()
+            rclpy.try_shutdown(context=context)
+
+
+def _play(args: argparse.Namespace, player: Player, node: Optional[NodeProcess],
+          groups: List[Group], settings: Dict[str, Any], bag: BagReader,
+          wheels: Sequence[str]) -> Stats:
+    """Send every wheel's inputs in stamp order, switching models on the way; write OUT."""
+    if not groups:
+        raise BagError(bag.path, 'has no input messages for the wheels '
+                       f'{", ".join(wheels)}')
+    expected_answers(groups, settings['load_timeout'])
+    first = groups[0].stamp
+    duration = (groups[-1].stamp - first) / conversion.NS_PER_S
+    switches = parse_switches(args.switch, duration)  # now with the bag's time range
+    stats = Stats()
+    model = settings['model']
+    streams = {wheel: [(g.stamp, [i for i in g.inputs if i.wheel == wheel]) for g in groups]
+               for wheel in wheels}
+    streams = {wheel: [entry for entry in stream if entry[1]]
+               for wheel, stream in streams.items()}
+    with atomic_directory(args.out) as staging, BagWriter(staging, args.storage) as writer:
+        sent = {item.topic for group in groups for item in group.inputs}
+        for topic in (topics.wheel_topic(args.namespace, w, k) for w in wheels
+                      for k in topics.INPUTS):
+            if topic in sent:
+                writer.add_topic(topic, bag.topics[topic])
+        for wheel in wheels:
+            writer.add_topic(topics.wheel_topic(args.namespace, wheel, 'force'),
+                             topics.WRENCH_STAMPED)
+        writer.add_topic(topics.MODEL_RECORD_TOPIC, topics.STRING)
+
+        def record(from_stamp: int, log_time: int) -> None:
+            parameters = player.model_parameters(model, args.timeout)
+            writer.write(topics.MODEL_RECORD_TOPIC, log_time, record_message(
+                model, parameters, settings['speed'], settings['load_timeout'], from_stamp))
+
+        replay = Replay(args, player, writer, stats)
+        record(first, groups[0].inputs[0].log_time)
+        boundaries = [(first + int(round(at * conversion.NS_PER_S)), name)
+                      for at, name in switches]
+        cursor = dict.fromkeys(wheels, 0)
+        started = time.monotonic()
+        total = sum(len(g.inputs) for g in groups)
+        with progress(total, f'replaying {args.input.name}') as bar:
+            while True:
+                limit = boundaries[0][0] if boundaries else None
+                ready = [w for w in wheels if cursor[w] < len(streams[w])
+                         and (limit is None or streams[w][cursor[w]][0] < limit)]
+                if not ready:
+                    replay.drain(node)
+                    if not boundaries:
+                        break
+                    at, model = boundaries.pop(0)
+                    player.set_model(model, args.timeout)
+                    later = [streams[w][cursor[w]] for w in wheels if cursor[w] < len(streams[w])]
+                    log_time = min((e[1][0].log_time for e in later), default=0)
+                    record(at, log_time)
+                    continue
+                progressed = False
+                for wheel in ready:
+                    stamp, inputs = streams[wheel][cursor[wheel]]
+                    due = started + (stamp - first) / conversion.NS_PER_S / args.rate \
+                        if args.rate > 0 else 0.0
+                    if time.monotonic() < due or replay.waiting(wheel):
+                        continue
+                    if args.rate > 0:
+                        stats.behind_s = max(stats.behind_s, time.monotonic() - due)
+                    replay.send(wheel, inputs)
+                    cursor[wheel] += 1
+                    bar.update(len(inputs))
+                    progressed = True
+                if not progressed:
+                    if node is not None:
+                        node.check_alive()
+                    player.spin()
+                replay.collect()
+        # Answers that came after their timeout arrive here; they are recorded too.
+        end = time.monotonic() + 0.2
+        while time.monotonic() < end:
+            player.spin(0.02)
+        replay.collect()
+    return stats
+
+
+def parse_args(argv: Optional[Sequence[str]]) -> argparse.Namespace:
+    """Parse the command line."""
+    parser = argparse.ArgumentParser(prog=TOOL, description=__doc__.strip().split('\n')[0]
+                                     .split(': ', 1)[1])
+    parser.add_argument('input', type=Path, metavar='IN', help='bag to play')
+    parser.add_argument('out', type=Path, metavar='OUT',
+                        help='bag to write: inputs sent, node outputs, active model')
+    parser.add_argument('--params-file', type=Path,
+                        help='parameter file for the node the tool starts (default: the '
+                        "node's defaults)")
+    parser.add_argument('--attach', action='store_true',
+                        help='use an already running node instead of starting one')
+    parser.add_argument('--node-name', default='tire_force_node',
+                        help='name of the node (default tire_force_node)')
+    parser.add_argument('--namespace', default='',
+                        help="namespace of the node and of the bag's topics (default: none)")
+    parser.add_argument('--rate', type=float, default=0.0,
+                        help='pace: factor of the recorded timing (1.0 = as recorded); 0 '
+                        '(default) = as fast as the node answers')
+    parser.add_argument('--switch', action='append', default=[], metavar='T:MODEL',
+                        help="set the node's model to MODEL at bag time T s (from the first "
+                        'stamp); repeatable')
+    parser.add_argument('--timeout', type=float, default=5.0,
+                        help='wait for an answer or a service reply, s (default 5)')
+    parser.add_argument('--discovery-timeout', type=float, default=30.0,
+                        help='wait for the node to appear, s (default 30)')
+    parser.add_argument('--storage', choices=('sqlite3', 'mcap'), default='sqlite3',
+                        help='storage of OUT (default sqlite3)')
+    parser.add_argument('--overwrite', action='store_true',
+                        help='replace OUT if it is an existing bag')
+    return parser.parse_args(argv)
+
+
+def main(argv: Optional[Sequence[str]] = None) -> int:
+    """Run the tool; return the process exit code."""
+    args = parse_args(argv)
+    if 'ROS_DOMAIN_ID' not in os.environ:
+        warn(TOOL, 'ROS_DOMAIN_ID is not set: using domain 0, shared with other ROS users')
+    try:
+        stats = run(args)
+    except (BagError, ToolError, OSError) as error:
+        return fail(TOOL, error)
+    sent = ', '.join(f'{count} {kind}' for kind, count in stats.sent.items() if count)
+    print(f'{args.out}: sent {sent}; slips answered {stats.answered} of {stats.expected} '
+          f'expected ({stats.sent["slip"] - stats.expected} not answerable: invalid or '
+          f'stale), lost {stats.lost}')
+    if stats.unexpected:
+        warn(TOOL, f'{stats.unexpected} outputs answered no slip that was sent')
+    if args.rate > 0 and stats.behind_s > 0.05:
+        warn(TOOL, f'fell behind the recorded timing by up to {stats.behind_s:.2f} s')
+    if stats.lost:
+        warn(TOOL, f'{stats.lost} expected answers never came within {args.timeout:g} s')
+        return EXIT_LOST
+    return 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())

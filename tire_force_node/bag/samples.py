@@ -1,0 +1,86 @@
+"""
+Model inputs from a bag, paired the way the node pairs them.
+
+The node answers each slip message with its wheel's latest load and latest speed, and
+stays silent when that load is more than ``load_timeout`` from the slip by header stamps
+(``tire_force_node.wheel_inputs``). Replayed in stamp order, the latest load and speed
+received before a slip are the last ones stamped at or before it, so offline:
+
+* load: the last ``W/load`` stamped at or before the slip; none, or one more than
+  ``load_timeout`` older, makes the slip stale (counted, no sample);
+* speed: the last ``W/velocity`` stamped at or before the slip, else the node's ``speed``
+  parameter.
+
+(The node falls back to arrival times for zero stamps; a bag of zero stamps is paired by
+stamp here all the same.)
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Optional
+
+import numpy as np
+from tire_force_node.bag.decode import TopicData
+from tire_force_node.conversion import NS_PER_S
+
+
+@dataclass
+class WheelSamples:
+    """One wheel's model inputs (SI units), one per answered slip message, by stamp."""
+
+    wheel: str
+    stamp: np.ndarray
+    slip_ratio: np.ndarray
+    slip_angle: np.ndarray
+    camber: np.ndarray
+    normal_load: np.ndarray
+    speed: np.ndarray
+    #: Slip messages without a fresh load (no sample).
+    stale: int = 0
+
+    def __len__(self) -> int:
+        """Return the number of samples."""
+        return int(self.stamp.size)
+
+    def select(self, mask: np.ndarray) -> 'WheelSamples':
+        """Return the samples where ``mask`` is true."""
+        return WheelSamples(self.wheel, self.stamp[mask], self.slip_ratio[mask],
+                            self.slip_angle[mask], self.camber[mask],
+                            self.normal_load[mask], self.speed[mask], self.stale)
+
+
+def latest_at_or_before(stamps: np.ndarray, when: np.ndarray) -> np.ndarray:
+    """Return the index of the last ``stamps`` (sorted) entry at or before each ``when``, or -1."""
+    return np.searchsorted(stamps, when, side='right') - 1
+
+
+def pair_inputs(wheel: str, slip: TopicData, load: TopicData,
+                velocity: Optional[TopicData], load_timeout_s: float,
+                default_speed: float) -> WheelSamples:
+    """Return the samples of ``wheel``: each slip with its load and speed (see module)."""
+    timeout_ns = int(round(load_timeout_s * NS_PER_S))  # as the node rounds it
+    which = latest_at_or_before(load.stamp, slip.stamp)
+    fresh = which >= 0
+    fresh[fresh] = slip.stamp[fresh] - load.stamp[which[fresh]] <= timeout_ns
+    stamp = slip.stamp[fresh]
+    speed = np.full(stamp.size, float(default_speed))
+    if velocity is not None and len(velocity):
+        latest = latest_at_or_before(velocity.stamp, stamp)
+        known = latest >= 0
+        speed[known] = velocity.values['speed'][latest[known]]
+    return WheelSamples(
+        wheel, stamp, slip.values['slip_ratio'][fresh], slip.values['slip_angle'][fresh],
+        slip.values['camber'][fresh], load.values['normal_load'][which[fresh]], speed,
+        stale=int(np.count_nonzero(~fresh)))
+
+
+def match_stamps(samples: WheelSamples, other: TopicData) -> np.ndarray:
+    """Return for each sample the index of ``other``'s message with the same stamp, or -1."""
+    position = np.searchsorted(other.stamp, samples.stamp, side='left')
+    inside = position < other.stamp.size
+    found = np.full(samples.stamp.size, -1, dtype=np.int64)
+    hit = inside.copy()
+    hit[inside] = other.stamp[position[inside]] == samples.stamp[inside]
+    found[hit] = position[hit]
+    return found
