@@ -1,8 +1,8 @@
 """
 ``tire_force_fit``: fit a tire model's parameters to data and write a node params file.
 
-Data: a CSV of kappa, alpha, Fz, u, Fx, Fy (``--csv``) or a reference model's sweep of
-loads and slips (``--reference``).
+Data: a CSV of kappa, alpha, Fz, u, Fx, Fy (``--csv``), a reference model's sweep of
+loads and slips (``--reference``), or the inputs and measured forces in bags (``--bag``).
 Prints the report (errors per load band before and after, fitted values with their
 uncertainty) and writes the fitted model as a ROS 2 params file (``--output``) that
 ``tire_force_node --ros-args --params-file FILE`` loads as it is. Nothing is written when
@@ -17,6 +17,8 @@ from typing import Any, Dict, List, Optional, Sequence, Tuple
 
 from tire_force_node import paper
 from tire_force_node.atomic_write import write_text
+from tire_force_node.bag.errors import BagError
+from tire_force_node.fitting.bag_source import read_bags
 from tire_force_node.fitting.data import (FitData, FitDataError, read_csv, reference_model,
                                           reference_sweep, SWEEPS)
 from tire_force_node.fitting.plot import plot_fit
@@ -54,6 +56,9 @@ def build_parser() -> argparse.ArgumentParser:
                            help='CSV with a header: slip_ratio (kappa), slip_angle (alpha, '
                            'rad), normal_load (fz, N), speed (u, m/s), fx, fy (N), optional '
                            'camber (rad); empty or nan = not measured')
+    exclusive.add_argument('--bag', action='append', metavar='BAG',
+                           help="rosbag2 with the wheels' inputs and W/measured_force "
+                           '(sqlite3 or mcap); repeatable: all bags are fitted together')
     exclusive.add_argument('--reference', metavar='MODEL',
                            help='reference: a model name (its defaults) or a params YAML '
                            'file; its forces over --sweep at --loads are the data')
@@ -69,7 +74,14 @@ def build_parser() -> argparse.ArgumentParser:
                         help='reference loads, N, comma-separated')
     source.add_argument('--points', type=int, default=401, help='samples per sweep curve')
     source.add_argument('--speed', type=float, default=paper.SPEED,
-                        help='reference speed u, m/s')
+                        help='reference speed u, m/s; for bags: the speed of a wheel '
+                        'without W/velocity (the node parameter speed)')
+    source.add_argument('--namespace', default='', help='topic namespace of the bags')
+    source.add_argument('--wheels', type=_names, metavar='A,B,...',
+                        help='wheels of the bags to fit (default: every wheel found)')
+    source.add_argument('--load-timeout', type=float, default=0.1,
+                        help='bags: a slip without a load stamped within this many s '
+                        'before it is stale (the node parameter load_timeout)')
     params = parser.add_argument_group('parameters')
     params.add_argument('--start', metavar='FILE',
                         help='start values from a params YAML file of the same model '
@@ -113,6 +125,9 @@ def load_data(args: argparse.Namespace) -> FitData:
     """Return the samples the arguments name."""
     if args.csv:
         return read_csv(args.csv)
+    if args.bag:
+        return read_bags(args.bag, args.namespace, args.wheels, args.speed,
+                         args.load_timeout)
     label, model = reference_model(args.reference)
     if args.reference_set:
         model = with_settings(model, args.reference_set, '--reference-set')
@@ -184,7 +199,7 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     args = build_parser().parse_args(argv)
     try:
         _, report = run(args)
-    except (FitError, FitDataError, ValueError, OSError) as error:
+    except (BagError, FitError, FitDataError, ValueError, OSError) as error:
         print(f'{PROG}: error: {error}', file=sys.stderr)
         return 1
     print(report)

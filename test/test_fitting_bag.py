@@ -1,0 +1,104 @@
+"""tire_force_fit --bag: parameters recovered from real bags of measured forces; bad bags."""
+
+import csv
+
+from bag_test_utils import load, slip, T0, write_messages
+import pytest
+from tire_force_node import conversion
+from tire_force_node.bag import compare, make_bag, topics
+from tire_force_node.bag.store import MESSAGES
+from tire_force_node.fitting import cli
+from tire_force_node.fitting.bag_source import read_bags
+from tire_force_node.models import make_model
+from tire_force_node.param_file import model_from_params_file
+
+DUGOFF_DEFAULTS = make_model('dugoff').parameters
+START = ['--set', 'mu0=0.6', '--set', 'longitudinal_stiffness=50000', '--set',
+         'cornering_stiffness=40000']
+
+
+@pytest.fixture(scope='module')
+def drive_bags(tmp_path_factory):
+    """Two short drive bags (sqlite3, mcap) measured by the default Dugoff + 20 N noise."""
+    folder = tmp_path_factory.mktemp('bags')
+    bags = []
+    for storage, seed in (('sqlite3', '1'), ('mcap', '2')):
+        path = folder / storage
+        assert make_bag.main(['--scenario', 'drive', '--duration', '4', '--rate', '50',
+                              '--storage', storage, '--seed', seed, '--measured', 'dugoff',
+                              '--noise', '20', str(path)]) == 0
+        bags.append(str(path))
+    return bags
+
+
+def test_bag_fit_recovers_the_measuring_model(drive_bags, tmp_path, capsys):
+    out = tmp_path / 'fit.yaml'
+    args = ['--model', 'dugoff', '--bag', drive_bags[0], '--bag', drive_bags[1]]
+    assert cli.main(args + START + ['-o', str(out), '--plot', str(tmp_path / 'p.png')]) == 0
+    report = capsys.readouterr().out
+    # 4 s at 50 Hz, 4 wheels, 2 bags: 1600 samples with Fx and Fy each.
+    assert ': 1600 samples, 3200 measured force values.' in report
+    _, fitted = model_from_params_file(out)
+    # Tolerance: 2 % (the report's standard errors are 0.1 to 1 % of these values).
+    for name, value in DUGOFF_DEFAULTS.items():
+        assert fitted.parameters[name] == pytest.approx(value, rel=0.02), name
+    assert (tmp_path / 'p.png').stat().st_size > 0
+
+
+def test_bag_wheels_are_selected(drive_bags):
+    data = read_bags(drive_bags[:1], wheels=['front_left', 'rear_right'])
+    assert len(data) == 400
+    assert 'wheels front_left, rear_right' in data.source
+
+
+def test_bag_without_measured_forces_names_the_topic(tmp_path, capsys):
+    bag = tmp_path / 'inputs_only'
+    assert make_bag.main(['--scenario', 'paper', '--duration', '1', '--rate', '20',
+                          '--wheels', 'front_left', str(bag)]) == 0
+    out = tmp_path / 'fit.yaml'
+    assert cli.main(['--model', 'dugoff', '--bag', str(bag), '-o', str(out)]) == 1
+    err = capsys.readouterr().err
+    assert str(bag) in err and '/front_left/measured_force' in err
+    assert not out.exists()
+
+
+def test_samples_without_measured_force_are_counted_not_fitted(tmp_path, capsys):
+    # Three slips with loads; a measured force for the first two stamps only.
+    def measured(stamp, fx, fy):
+        return conversion.build_wrench_stamped(MESSAGES, stamp, 'front_left', fx, fy,
+                                               4000.0, 0.0)
+    messages = []
+    for i, (kappa, fx) in enumerate(((-0.05, -2500.0), (-0.1, -3000.0), (-0.2, 0.0))):
+        stamp = T0 + i * 10_000_000
+        messages += [('/front_left/load', topics.WRENCH_STAMPED, stamp, load(stamp, 4000.0)),
+                     ('/front_left/slip', topics.VECTOR3_STAMPED, stamp,
+                      slip(stamp, kappa, 0.02))]
+        if i < 2:
+            messages.append(('/front_left/measured_force', topics.WRENCH_STAMPED, stamp,
+                             measured(stamp, fx, -300.0)))
+    bag = write_messages(tmp_path / 'partial', 'sqlite3', messages)
+    data = read_bags([str(bag)])
+    assert len(data) == 3 and data.measured_count() == 4
+    assert any('1 sample(s) without a W/measured_force' in note for note in data.notes)
+    # 4 measured values (Fx, Fy of two stamps) cannot determine the 4 Dugoff parameters.
+    out = tmp_path / 'fit.yaml'
+    assert cli.main(['--model', 'dugoff', '--bag', str(bag), '-o', str(out)]) == 1
+    assert not out.exists()
+    assert 'too few samples: 4 measured force value(s)' in capsys.readouterr().err
+
+
+def test_fitted_yaml_is_a_compare_variant(drive_bags, tmp_path):
+    # Fit the modified Dugoff to the bag (measured by the default Dugoff), then compare it
+    # as a variant against the measured forces: it must beat the unfitted model.
+    fitted = tmp_path / 'modified_fit.yaml'
+    assert cli.main(['--model', 'modified_dugoff', '--bag', drive_bags[0], '--fix',
+                     'mu0,friction_reduction', '-o', str(fitted)]) == 0
+    out = tmp_path / 'compare'
+    assert compare.main(['--out', str(out), '--reference', 'measured', '--models',
+                         'modified_dugoff', '--variant', f'fitted={fitted}',
+                         drive_bags[0]]) == 0
+    with open(out / 'metrics.csv', newline='') as stream:
+        rmse = {(row['model'], row['component']): float(row['rmse'])
+                for row in csv.DictReader(stream) if row['scope'] == 'all'}
+    for component in ('fx', 'fy'):
+        assert rmse[('fitted', component)] < 0.5 * rmse[('modified_dugoff', component)]

@@ -1,0 +1,70 @@
+"""
+Fit data from bags: the wheels' inputs paired as the node pairs them, with the measured forces.
+
+Reuses the bag tools' reader (``tire_force_node.bag.comparison.load_bag`` with the
+``measured`` reference): each slip message with its wheel's latest fresh load and speed,
+and the ``W/measured_force`` message of the same stamp (Fx, Fy). Samples without a
+measured force keep NaN forces and add no residual. The samples of every wheel and bag are
+fitted together: one set of parameters for all of them.
+"""
+
+from __future__ import annotations
+
+from dataclasses import replace
+from pathlib import Path
+from typing import Dict, List, Optional, Sequence
+
+import numpy as np
+from tire_force_node.bag.comparison import load_bag, MEASURED
+from tire_force_node.fitting.data import FitData, FitDataError, INPUTS, make_fit_data
+
+#: Fallbacks of the node's parameters used to pair inputs when a bag does not record them.
+DEFAULT_SPEED = 15.0
+DEFAULT_LOAD_TIMEOUT = 0.1
+
+
+def read_bags(paths: Sequence[str], namespace: str = '',
+              wheels: Optional[Sequence[str]] = None, speed: float = DEFAULT_SPEED,
+              load_timeout: float = DEFAULT_LOAD_TIMEOUT) -> FitData:
+    """
+    Return the samples and measured forces of ``wheels`` (default: all found) in the bags.
+
+    ``speed`` (m/s) stands in for a missing ``W/velocity`` and ``load_timeout`` (s) makes a
+    slip without a fresh load stale, as the node's parameters of those names. Raises
+    ``tire_force_node.bag.errors.BagError`` naming the file and topic, or ``FitDataError``.
+    """
+    columns: Dict[str, List[np.ndarray]] = {name: [] for name in INPUTS + ('fx', 'fy')}
+    stale = unmatched = 0
+    used_wheels: List[str] = []
+    for path in paths:
+        bag = load_bag(Path(path), MEASURED, namespace, wheels, speed, load_timeout)
+        for wheel in bag.wheels:
+            samples = bag.samples[wheel]
+            index, measured = bag.reference[wheel]
+            found = index >= 0
+            for name in INPUTS:
+                columns[name].append(getattr(samples, name))
+            for name in ('fx', 'fy'):
+                force = np.full(index.size, np.nan)
+                force[found] = measured.values[name][index[found]]
+                columns[name].append(force)
+            stale += samples.stale
+            unmatched += int(np.count_nonzero(~found))
+            if wheel not in used_wheels:
+                used_wheels.append(wheel)
+    if not any(part.size for part in columns['normal_load']):
+        raise FitDataError(f'{", ".join(map(str, paths))}: no slip message with a fresh load '
+                           f'(load_timeout {load_timeout:g} s) in wheels '
+                           f'{", ".join(used_wheels)}')
+    source = (f'bag {", ".join(map(str, paths))} (wheels {", ".join(used_wheels)}, '
+              'measured W/measured_force)')
+    data = make_fit_data(source, {name: np.concatenate(parts)
+                                  for name, parts in columns.items()})
+    notes = list(data.notes)
+    if stale:
+        notes.append(f'{stale} slip message(s) without a fresh load (no sample, as in the '
+                     'node)')
+    if unmatched:
+        notes.append(f'{unmatched} sample(s) without a W/measured_force of the same stamp '
+                     '(not fitted)')
+    return replace(data, notes=tuple(notes))
