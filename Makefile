@@ -20,6 +20,10 @@ $(STAMP): setup.py setup.cfg package.xml requirements-ros.txt requirements-test.
 
 demo: $(STAMP)
 	$(BIN)/tire_force_paper --out $(OUT)/paper
+	$(BIN)/tire_force_fit --model modified_dugoff --reference magic_formula --sweep paper \
+	  --fix mu0,friction_reduction,gx_quadratic_mu,gx_linear_mu --baseline dugoff \
+	  --output $(OUT)/fit/modified_dugoff_paper_fit.yaml --report $(OUT)/fit/paper_fit.md \
+	  --plot $(OUT)/fit/paper_fit.png > /dev/null
 
 test: $(STAMP)
 	$(BIN)/python -m pytest test
