@@ -1,6 +1,7 @@
 """tire_force_fit: recovery of known parameters, the paper's case, reports and bad input."""
 
 import csv
+from dataclasses import replace
 import math
 
 import numpy as np
@@ -9,7 +10,7 @@ from tire_force_node import paper
 from tire_force_node.fitting import cli
 from tire_force_node.fitting.data import FitDataError, make_fit_data, read_csv
 from tire_force_node.fitting.problem import (_uncertainty, choose_free, fit, FitError,
-                                             resolve_bounds)
+                                             FitSettings, resolve_bounds)
 from tire_force_node.fitting.report import band_errors, load_bands
 from tire_force_node.models import make_model
 from tire_force_node.param_file import model_from_params_file, write_params_file
@@ -79,6 +80,37 @@ def test_modified_dugoff_recovers_known_parameters_with_mu0_known():
     # The constant and friction parts of g_x trade off: the report says so.
     pairs = {(a, b) for a, b, _ in result.strong_correlations()}
     assert ('gx_quadratic', 'gx_quadratic_mu') in pairs
+
+
+def test_load_weighting_residuals_are_force_over_load():
+    truth = make_model('dugoff', mu0=0.95)
+    data = synthetic(truth, 30.0, size=600)
+    model = make_model('dugoff')
+    free = ['mu0', 'longitudinal_stiffness']
+    result = fit(model, data, free, resolve_bounds(model, free, {}),
+                 FitSettings(weighting='load'))
+    fx, fy = data.predict(result.fitted)
+    r = np.concatenate([(fx - data.fx) / data.normal_load, (fy - data.fy) / data.normal_load])
+    assert result.rms == pytest.approx(math.sqrt(float(np.mean(r * r))), rel=1e-9)
+    assert result.values[0] == pytest.approx(0.95, rel=0.01)
+
+
+def test_robust_loss_resists_outliers():
+    # 5 % of the Fx values are off by +3000 N: ordinary least squares is pulled away,
+    # soft_l1 with f_scale = 100 N (about 3 noise sigmas) is not.
+    truth = make_model('dugoff', mu0=0.95)
+    data = synthetic(truth, 30.0, size=1000)
+    fx = data.fx.copy()
+    fx[::20] += 3000.0
+    data = replace(data, fx=fx)
+    model = make_model('dugoff')
+    free = ['mu0', 'longitudinal_stiffness', 'cornering_stiffness']
+    bounds = resolve_bounds(model, free, {})
+    plain = fit(model, data, free, bounds)
+    robust = fit(model, data, free, bounds, FitSettings(loss='soft_l1', f_scale=100.0))
+    assert abs(robust.values[0] - 0.95) < 0.005
+    assert abs(plain.values[0] - 0.95) > 4.0 * abs(robust.values[0] - 0.95)
+    assert 'soft_l1 (robust), f_scale = 100 N' in robust.settings.describe()
 
 
 def test_uncertainty_equals_closed_form_of_a_linear_fit():
