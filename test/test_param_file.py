@@ -1,5 +1,7 @@
 """The node's parameter YAML files: written, read back, and bad files named."""
 
+from pathlib import Path
+
 import pytest
 from tire_force_node.models import make_model, MODEL_NAMES
 from tire_force_node.param_file import (model_from_params_file, model_parameters_from_file,
@@ -130,3 +132,12 @@ def test_bad_files_name_file_and_key(tmp_path, text, message):
 def test_missing_file(tmp_path):
     with pytest.raises(ParamsFileError, match='cannot read parameter file'):
         model_from_params_file(tmp_path / 'none.yaml')
+
+
+def test_reads_the_nodes_shipped_config():
+    # The node's own config (a '/**' entry with every model's section) selects its model.
+    config = Path(__file__).resolve().parents[1] / 'config' / 'tire_force_node.yaml'
+    selected = yaml.safe_load(config.read_text())['/**']['ros__parameters']['model']
+    name, model = model_from_params_file(config)
+    assert name == selected
+    assert model.parameters == make_model(selected).parameters
