@@ -47,7 +47,7 @@ def _numbers(text: str) -> List[float]:
 def build_parser() -> argparse.ArgumentParser:
     """Return the command-line parser."""
     parser = argparse.ArgumentParser(
-        prog=PROG, description=__doc__.strip().split('\n')[0].strip('`: '),
+        prog=PROG, description=__doc__.strip().split('\n')[0].split(': ', 1)[1],
         formatter_class=argparse.ArgumentDefaultsHelpFormatter)
     parser.add_argument('--model', required=True, choices=MODEL_NAMES, help='model to fit')
     source = parser.add_argument_group('data (exactly one)')
