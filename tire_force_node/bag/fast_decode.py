@@ -36,7 +36,7 @@ _PRIMITIVES = {
     'int64': '<i8', 'uint64': '<u8', 'float32': '<f4', 'float64': '<f8',
 }
 #: Records decoded per block: bounds the temporary memory (block * record size bytes).
-BLOCK = 65536
+BLOCK = 16384
 #: Bytes of an mcap message record before its data: opcode, length, channel id,
 #: sequence, log time, publish time.
 _MCAP_MESSAGE_HEAD = 1 + 8 + 2 + 4 + 8 + 8

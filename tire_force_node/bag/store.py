@@ -10,6 +10,7 @@ into place when complete, so a reader never sees a half-written bag.
 from __future__ import annotations
 
 import contextlib
+from dataclasses import dataclass
 from pathlib import Path
 import shutil
 import struct
@@ -23,6 +24,7 @@ from rosbags.serde import SerdeError
 from rosbags.typesys import get_typestore, Stores
 from tire_force_node import conversion
 from tire_force_node.bag.errors import BagError, ToolError
+import yaml
 
 #: The ROS 2 Jazzy message definitions, used to read and write every bag.
 TYPESTORE = get_typestore(Stores.ROS2_JAZZY)
@@ -67,12 +69,86 @@ def deserialize(raw: bytes, msgtype: str) -> Any:
     return TYPESTORE.deserialize_cdr(raw, msgtype)
 
 
+@dataclass(frozen=True)
+class SqliteTopic:
+    """A topic of one .db3 file: its row id there, name and message type."""
+
+    id: int  # noqa: A003 (the field name of the library's Connection, which it stands for)
+    topic: str
+    msgtype: str
+
+
+class SqliteFile:
+    """One .db3 storage file, opened read-only with apsw (the driver rosbags uses)."""
+
+    def __init__(self, path: Path) -> None:
+        """Open ``path`` and read its topics table."""
+        self.path = path
+        self.dbconn = apsw.Connection(f'file:{path}?immutable=1',
+                                      flags=apsw.SQLITE_OPEN_READONLY | apsw.SQLITE_OPEN_URI)
+        rows = self.dbconn.execute('SELECT id, name, type, serialization_format '
+                                   'FROM topics ORDER BY id').fetchall()
+        self.formats = {row[3] for row in rows}
+        self.connections = [SqliteTopic(row[0], row[1], row[2]) for row in rows]
+
+    def counts(self) -> Dict[str, int]:
+        """Return the number of messages of each topic, counted in the file."""
+        names = {c.id: c.topic for c in self.connections}
+        counts = dict.fromkeys(names.values(), 0)
+        for topic_id, count in self.dbconn.execute(
+                'SELECT topic_id, count(*) FROM messages GROUP BY topic_id'):
+            if topic_id in names:
+                counts[names[topic_id]] += count
+        return counts
+
+    def messages(self, topics: Sequence[str]) -> Iterator[Tuple[str, int, bytes]]:
+        """Yield (topic, log time, bytes) of ``topics`` in log-time order."""
+        names = {c.id: c.topic for c in self.connections if c.topic in topics}
+        if not names:
+            return
+        marks = ','.join('?' * len(names))
+        for topic_id, timestamp, data in self.dbconn.execute(
+                f'SELECT topic_id, timestamp, data FROM messages WHERE topic_id IN ({marks}) '
+                'ORDER BY timestamp', list(names)):
+            yield names[topic_id], timestamp, data
+
+    def close(self) -> None:
+        """Close the database."""
+        self.dbconn.close()
+
+
+def sqlite_plan(path: Path) -> Optional[Tuple[List[Path], Optional[Dict[str, int]]]]:
+    """
+    Return (.db3 files, message counts from metadata.yaml or None) of an sqlite3 bag.
+
+    ``None`` for anything else (mcap, compressed, an unusual metadata file): the library
+    opens those.
+    """
+    if path.is_file():
+        return ([path], None) if path.suffix == '.db3' else None
+    try:
+        info = yaml.safe_load((path / 'metadata.yaml').read_text())['rosbag2_bagfile_information']
+        if info['storage_identifier'] != 'sqlite3' or int(info['version']) > 9 or \
+                str(info.get('compression_mode') or 'none').lower() != 'none':
+            return None
+        files = [path / Path(name).name for name in info['relative_file_paths']]
+        counts: Dict[str, int] = {}
+        for entry in info['topics_with_message_count']:
+            name = entry['topic_metadata']['name']
+            counts[name] = counts.get(name, 0) + int(entry['message_count'])
+    except (OSError, yaml.YAMLError, KeyError, TypeError, ValueError):
+        return None
+    return (files, counts) if files and all(f.is_file() for f in files) else None
+
+
 class BagReader:
     """
     A rosbag2 bag opened for reading: a directory with ``metadata.yaml``, or a .db3/.mcap file.
 
     Use as a context manager. ``topics`` maps each topic to its message type; ``counts`` to
-    its number of messages.
+    its number of messages. An uncompressed sqlite3 bag is read straight from its .db3 files
+    (the library's opening counts every topic's messages with a nested scan, over a second
+    per million messages); every other bag through the library's reader.
     """
 
     def __init__(self, path: Any) -> None:
@@ -85,45 +161,79 @@ class BagReader:
         if self.path.is_file() and self.path.suffix not in ('.db3', '.mcap'):
             raise BagError(self.path, 'not a rosbag2 bag: expected a bag directory or a '
                            '.db3 or .mcap file')
-        self.reader = Reader(self.path)
         self.topics: Dict[str, str] = {}
         self.counts: Dict[str, int] = {}
+        self._library: Optional[Reader] = None
+        self._sqlite: List[SqliteFile] = []
 
     def __enter__(self) -> 'BagReader':
         """Open the bag and read its topic list."""
-        with reading(self.path):
-            self.reader.open()
         try:
-            with reading(self.path):
-                for connection in self.reader.connections:
-                    self.topics.setdefault(connection.topic, connection.msgtype)
-                    if connection.msgtype != self.topics[connection.topic]:
-                        raise BagError(self.path, 'has several message types: '
-                                       f'{self.topics[connection.topic]}, '
-                                       f'{connection.msgtype}', connection.topic)
+            plan = sqlite_plan(self.path)
+            if plan is not None:
+                self._open_sqlite(*plan)
+            if not self._sqlite:
+                with reading(self.path):
+                    self._list(self.library.connections)
+                self.counts = {}
+                for connection in self.library.connections:
                     self.counts[connection.topic] = (self.counts.get(connection.topic, 0)
                                                      + connection.msgcount)
         except BaseException:
-            self.reader.close()
+            self.__exit__()
             raise
         return self
 
+    def _open_sqlite(self, files: Sequence[Path], counts: Optional[Dict[str, int]]) -> None:
+        with reading(self.path):
+            self._sqlite = [SqliteFile(path) for path in files]
+            if any(f.formats - {'cdr'} for f in self._sqlite):
+                self.__exit__()  # let the library report the unsupported format
+                return
+            self._list([c for f in self._sqlite for c in f.connections])
+            if counts is None:
+                counts = {}
+                for file in self._sqlite:
+                    for topic, count in file.counts().items():
+                        counts[topic] = counts.get(topic, 0) + count
+        self.counts = {topic: counts.get(topic, 0) for topic in self.topics}
+
+    def _list(self, connections: Sequence[Any]) -> None:
+        """Fill ``topics``; raise ``BagError`` for a topic with several types."""
+        for connection in connections:
+            known = self.topics.setdefault(connection.topic, connection.msgtype)
+            if connection.msgtype != known:
+                raise BagError(self.path, f'has several message types: {known}, '
+                               f'{connection.msgtype}', connection.topic)
+
     def __exit__(self, *exc_info: Any) -> None:
         """Close the bag."""
-        self.reader.close()
+        for file in self._sqlite:
+            file.close()
+        self._sqlite = []
+        if self._library is not None and self._library.is_open:
+            self._library.close()
 
-    def connections(self, topic: str) -> List[Connection]:
-        """Return the library's connections of ``topic``."""
-        return [c for c in self.reader.connections if c.topic == topic]
+    @property
+    def library(self) -> Reader:
+        """Return the library's reader of the bag, opened on first use."""
+        if self._library is None:
+            self._library = Reader(self.path)
+        if not self._library.is_open:
+            with reading(self.path):
+                self._library.open()
+        return self._library
 
     def storage_readers(self) -> Tuple[Optional[str], List[Any]]:
         """
-        Return (storage id, the library's per-file readers) for the fast decoder.
+        Return (storage id, per-file readers) for the fast decoder.
 
         The storage id is ``None`` when the bag is compressed per file or per message, which
         the fast decoder leaves to the library.
         """
-        storage = self.reader.storage
+        if self._sqlite:
+            return 'sqlite3', list(self._sqlite)
+        storage = self.library.storage
         if hasattr(storage, 'storages'):  # a bag directory
             if storage.metadata.compression_mode:
                 return None, []
@@ -157,12 +267,16 @@ class BagReader:
                            f'{msgtype}', topic)
 
     def messages(self, topics: Sequence[str]) -> Iterator[Tuple[str, int, bytes]]:
-        """Yield (topic, log time ns, CDR bytes) of ``topics`` in log-time order."""
-        connections = [c for topic in topics for c in self.connections(topic)]
-        if not connections:
-            return
+        """Yield (topic, log time ns, CDR bytes) of ``topics`` in log-time order per file."""
         with reading(self.path):
-            for connection, timestamp, raw in self.reader.messages(connections=connections):
+            if self._sqlite:
+                for file in self._sqlite:
+                    yield from file.messages(topics)
+                return
+            connections = [c for c in self.library.connections if c.topic in topics]
+            if not connections:
+                return
+            for connection, timestamp, raw in self.library.messages(connections=connections):
                 yield connection.topic, timestamp, raw
 
 
