@@ -29,13 +29,14 @@ def outputs_and_records(path, namespace=''):
 
 
 def test_replay_with_a_model_switch_matches_the_library(tmp_path):
-    bag = make_drive_bag(tmp_path / 'drive', 'sqlite3', rate=50.0, duration=2.0)
+    bag = make_drive_bag(tmp_path / 'drive', 'sqlite3', rate=50.0, duration=2.0,
+                         measured='mf61', noise=20.0)
     out = tmp_path / 'replayed'
     done = run_tool('tire_force_replay', bag, out, '--switch', '1.0:dugoff',
                     '--storage', 'mcap')
     assert done.returncode == 0, done.stderr
     assert 'sent 400 load, 400 velocity, 400 slip; slips answered 400 of 400 expected' \
-        in done.stdout and 'lost 0' in done.stdout
+        in done.stdout and 'lost 0; 400 messages of other topics copied' in done.stdout
     outputs, records = outputs_and_records(out)
     assert [(r['model'], r['from_stamp_ns']) for r in records] == [
         ('magic_formula', T0), ('dugoff', T0 + NS)]
@@ -53,9 +54,12 @@ def test_replay_with_a_model_switch_matches_the_library(tmp_path):
             assert got.values['fy'][k] == pytest.approx(float(fy), rel=1e-12, abs=1e-9)
             assert got.values['mz'][k] == pytest.approx(float(mz), rel=1e-12, abs=1e-9)
             assert got.values['fz'][k] == max(series.normal_load[k], 0.0)
+    with BagReader(out) as replayed, BagReader(bag) as original:  # copied as it was
+        topic = '/rear_left/measured_force'
+        assert list(replayed.messages([topic])) == list(original.messages([topic]))
     # The compare tool follows the switch and finds the node's outputs exact.
     report = tmp_path / 'report'
-    done = run_tool('tire_force_compare', out, '--reference', 'recorded', '--out', report)
+    done = run_tool('tire_force_compare', out, '--reference', 'measured', '--out', report)
     assert done.returncode == 0, done.stderr
     metrics = json.loads((report / 'metrics.json').read_text())
     assert len(metrics['recorded_checks']) == 4

@@ -140,6 +140,8 @@ class WheelSeries:
     reference: Dict[str, np.ndarray]   # fx, fy, mz; NaN where a sample has none
     has_reference: np.ndarray
     linear: Dict[str, np.ndarray]
+    #: The node's recorded outputs (fx, fy, mz; NaN where none), if any bag has them.
+    node: Optional[Dict[str, np.ndarray]] = None
 
 
 @dataclass
@@ -205,11 +207,32 @@ def evaluate(bags: Sequence[BagInputs], models: Mapping[str, TireModel],
         linear = {label: linear_region(models[label], forces[label], samples.normal_load,
                                        samples.speed, samples.camber) for label in models}
         comparison.series[wheel] = WheelSeries(wheel, bag_index, samples, forces, ref,
-                                               has_ref, linear)
+                                               has_ref, linear, _node_outputs_of(bags, wheel))
     comparison.rows = _rows(comparison)
     comparison.recorded_checks = [check for bag in bags for check in recorded_check(bag)]
     comparison.notes = _notes(bags, comparison)
     return comparison
+
+
+def _node_outputs_of(bags: Sequence[BagInputs], wheel: str
+                     ) -> Optional[Dict[str, np.ndarray]]:
+    """Return the node's recorded outputs per sample of ``wheel`` (NaN where none)."""
+    if not any(wheel in bag.recorded for bag in bags):
+        return None
+    parts: Dict[str, List[np.ndarray]] = {c: [] for c in COMPONENTS}
+    for bag in bags:
+        if wheel not in bag.samples:
+            continue
+        samples = bag.samples[wheel]
+        outputs = bag.recorded.get(wheel)
+        index = match_stamps(samples, outputs) if outputs is not None else \
+            np.full(len(samples), -1)
+        for name in COMPONENTS:
+            column = np.full(len(samples), np.nan)
+            if outputs is not None:
+                column[index >= 0] = outputs.values[name][index[index >= 0]]
+            parts[name].append(column)
+    return {name: np.concatenate(columns) for name, columns in parts.items()}
 
 
 def _rows(comparison: Comparison) -> List[Dict[str, Any]]:

@@ -12,7 +12,8 @@ T:MODEL`` sets the node's ``model`` parameter through its SetParameters service 
 slip before bag time T (s from the first stamp) is answered.
 
 OUT gets the inputs sent, the node's ``W/force`` outputs (logged at the log time of the slip
-each answers) and ``/tire_force_replay/active_model``: the node's model and its parameters
+each answers), the bag's other topics (e.g. ``W/measured_force``) as they were, and
+``/tire_force_replay/active_model``: the node's model and its parameters
 (JSON, read back through GetParameters) from each stamp on, which ``tire_force_compare``
 follows. The tool predicts with the node's own rules which slips get an answer (valid
 values, a fresh load) and prints the slips sent, answered, expected and lost. This is the
@@ -94,6 +95,7 @@ class Stats:
     lost: int = 0
     unexpected: int = 0
     behind_s: float = 0.0
+    copied: int = 0
 
 
 def read_inputs(bag: BagReader, namespace: str, wheels: Sequence[str]) -> List[Group]:
@@ -143,6 +145,26 @@ def expected_answers(groups: Sequence[Group], load_timeout_s: float) -> None:
                 wheel.set_load(item.stamp, 0, item.value[1])
             elif item.kind == 'slip' and wheel.fresh_load(item.stamp, 0, timeout_ns) is None:
                 item.value, item.stale = None, True  # the node stays silent
+
+
+def copy_other_topics(bag: BagReader, writer: BagWriter, namespace: str,
+                      wheels: Sequence[str]) -> int:
+    """
+    Copy the topics of ``bag`` the replay neither sends nor records anew; return the count.
+
+    So OUT keeps, say, ``W/measured_force`` beside the node's outputs. An older ``W/force``
+    or model record in the input is left out: OUT has this run's.
+    """
+    own = {topics.wheel_topic(namespace, w, k) for w in wheels
+           for k in topics.INPUTS + ('force',)} | {topics.MODEL_RECORD_TOPIC}
+    others = [topic for topic in bag.topics if topic not in own]
+    for topic in others:
+        writer.add_topic(topic, bag.topics[topic])
+    count = 0
+    for topic, log_time, raw in bag.messages(others):
+        writer.write(topic, log_time, bytes(raw))
+        count += 1
+    return count
 
 
 def parse_switches(specs: Sequence[str], duration_s: float) -> List[Tuple[float, str]]:
@@ -459,6 +481,7 @@ def _play(args: argparse.Namespace, player: Player, node: Optional[NodeProcess],
             writer.add_topic(topics.wheel_topic(args.namespace, wheel, 'force'),
                              topics.WRENCH_STAMPED)
         writer.add_topic(topics.MODEL_RECORD_TOPIC, topics.STRING)
+        stats.copied = copy_other_topics(bag, writer, args.namespace, wheels)
 
         def record(from_stamp: int, log_time: int) -> None:
             parameters = player.model_parameters(model, args.timeout)
@@ -558,7 +581,7 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     sent = ', '.join(f'{count} {kind}' for kind, count in stats.sent.items() if count)
     print(f'{args.out}: sent {sent}; slips answered {stats.answered} of {stats.expected} '
           f'expected ({stats.sent["slip"] - stats.expected} not answerable: invalid or '
-          f'stale), lost {stats.lost}')
+          f'stale), lost {stats.lost}; {stats.copied} messages of other topics copied')
     if stats.unexpected:
         warn(TOOL, f'{stats.unexpected} outputs answered no slip that was sent')
     if args.rate > 0 and stats.behind_s > 0.05:

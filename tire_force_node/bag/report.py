@@ -227,6 +227,9 @@ def plot_time_series(comparison: Comparison, out: Path) -> List[Path]:
                 for label in comparison.labels:
                     ax.plot(time, component(series.forces[label], force)[mine], '-',
                             linewidth=1.0, label=label)
+                if series.node is not None and comparison.reference != 'recorded':
+                    ax.plot(time, series.node[force][mine], ':', color='black',
+                            linewidth=1.4, label='node output (W/force)')
                 for record in records[1:]:
                     ax.axvline((record.from_stamp_ns - start) / NS_PER_S, color='red',
                                linestyle='--', linewidth=1.0)
