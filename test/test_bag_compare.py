@@ -158,10 +158,11 @@ def test_recorded_outputs_without_a_model_record(tmp_path, capsys):
     code, out, err, metrics = run(tmp_path, capsys, bag, '--reference', 'recorded')
     assert code == 0, err
     check, = metrics['recorded_checks']
-    assert check['models'] == ['modified_dugoff'] and check['max_difference'] == 0.0
+    # Scalar calls here, one vectorized call there: equal up to float rounding.
+    assert check['models'] == ['modified_dugoff'] and check['max_difference'] < 1e-9
     assert check['compared'] == 5 and check['unanswered'] == 0
-    assert row(metrics, 'all', 'modified_dugoff', 'fx')['rmse'] == 0.0
-    assert 'largest difference 0' in out
+    assert row(metrics, 'all', 'modified_dugoff', 'fx')['rmse'] < 1e-9
+    assert 'front_left: 5 node outputs against modified_dugoff: largest difference' in out
 
 
 def test_non_finite_messages_are_excluded_and_reported(tmp_path, capsys):

@@ -126,7 +126,7 @@ def test_attached_node_with_rejected_and_stale_slips(tmp_path, attached_node):
                     'recorded', '--out', report)
     assert done.returncode == 0, done.stderr
     check, = json.loads((report / 'metrics.json').read_text())['recorded_checks']
-    assert check['max_difference'] == 0.0 and check['compared'] == 8
+    assert check['max_difference'] < 1e-9 and check['compared'] == 8
     assert 'excluded 1 of 10' in done.stderr and '1 slip messages without a fresh load' \
         in done.stderr
 
