@@ -335,7 +335,8 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     parser.add_argument('--duration', type=float, default=60.0,
                         help='main run: seconds of traffic for each target')
     parser.add_argument('--blocks', type=int, default=2,
-                        help='main run: blocks of 4 segments (relay, node, node, relay)')
+                        help='main run: blocks of 4 segments (relay, node, node, relay); '
+                             '0 skips the main run')
     parser.add_argument('--model', default='magic_formula')
     parser.add_argument('--rates', type=float, nargs='*',
                         default=[100, 150, 200, 250, 300, 400, 500],
@@ -355,11 +356,22 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     if args.role == 'publish':
         return run_publisher(args.rate, args.segments, args.segment_duration)
 
+    if args.blocks > 0:
+        main_run(args)
+    if not args.rates:
+        return 0
+    search(args)
+    return 0
+
+
+def main_run(args: argparse.Namespace) -> None:
+    """Print the node vs relay table of the main run."""
     segments = list(BLOCK) * args.blocks
     segment_s = args.duration / (len(segments) // 2)
     print(f'{len(WHEELS)} wheels x {args.rate:g} Hz x {args.duration:g} s per target '
           f'({len(segments)} segments of {segment_s:g} s), model {args.model}, input_depth '
-          f'{args.input_depth}, ROS_DOMAIN_ID {os.environ["ROS_DOMAIN_ID"]}', flush=True)
+          f'{args.input_depth}, ROS_DOMAIN_ID {os.environ["ROS_DOMAIN_ID"]}, load average '
+          f'(1 min) {os.getloadavg()[0]:.2f}', flush=True)
     results = measure(args.rate, segments, segment_s, args.model, args.input_depth)
     node, relay = figures(results['node']), figures(results['relay'])
     print(f'\nslip messages sent to each: {results["node"]["sent"]}; publisher ticks late '
@@ -373,10 +385,13 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     print(f'| node / relay | | {node["cpu_us"] / relay["cpu_us"]:.2f} | '
           f'{node["median_ms"] / relay["median_ms"]:.2f} | '
           f'{node["p99_ms"] / relay["p99_ms"]:.2f} |', flush=True)
+    print(f'\nload average (1 min) at the end: {os.getloadavg()[0]:.2f}', flush=True)
 
-    if not args.rates:
-        return 0
-    print(f'\nzero-loss search, node alone, {args.search_duration:g} s per rate:\n')
+
+def search(args: argparse.Namespace) -> None:
+    """Print the zero-loss search: the node alone at each rate until the first loss."""
+    print(f'\nzero-loss search, node alone, {args.search_duration:g} s per rate, input_depth '
+          f'{args.input_depth}:\n')
     print('| rate per wheel [Hz] | slip messages | lost | of them stale | '
           'CPU per slip message [us] | latency median [ms] | latency p99 [ms] |')
     print('|---:|---:|---:|---:|---:|---:|---:|')
@@ -392,7 +407,7 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
         best = rate
     print(f'\nhighest rate without loss: {best:g} Hz per wheel' if best is not None
           else '\nloss at every rate tried')
-    return 0
+    print(f'load average (1 min) at the end: {os.getloadavg()[0]:.2f}', flush=True)
 
 
 if __name__ == '__main__':

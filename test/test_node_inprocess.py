@@ -12,6 +12,7 @@ import math
 from diagnostic_msgs.msg import DiagnosticStatus
 from node_test_utils import (all_finite, load_msg, NS, Probe, slip_msg, spin_for, spin_until,
                              velocity_msg, WHEELS, wrench_tuple)
+import numpy as np
 import pytest
 import rclpy
 from rclpy.exceptions import InvalidParameterTypeException, InvalidParameterValueException
@@ -106,6 +107,28 @@ def test_outputs_match_the_library_for_each_model_and_wheel(running):
             assert_output(msg, expected(model, kappa, alpha, fz, camber=0.01), fz, stamp,
                           wheel)
             assert abs(msg.wrench.force.x) > 1.0 and abs(msg.wrench.force.y) > 1.0
+
+
+def test_a_burst_of_every_wheel_gets_one_output_each(running):
+    """All wheels at once (one batch), then two slips of one wheel back to back."""
+    _, probe = running
+    model = make_model('magic_formula')
+    stamp = next_stamp()
+    samples = {w: (-0.03 * (i + 1), 0.02 * (i - 1.5), 3500.0 + 250.0 * i)
+               for i, w in enumerate(WHEELS)}
+    for wheel, (kappa, alpha, fz) in samples.items():
+        probe.send(wheel, stamp, kappa, alpha, fz)
+    for wheel, (kappa, alpha, fz) in samples.items():
+        (msg,) = probe.wait_outputs(f'{wheel}/force', 1)
+        assert_output(msg, expected(model, kappa, alpha, fz), fz, stamp, wheel)
+    probe.send('rear_left', stamp + 1, -0.1, 0.0, 4000.0)
+    probe.send('rear_left', stamp + 2, 0.1, 0.0, 4000.0)
+    first, second = probe.wait_outputs('rear_left/force', 3)[1:]
+    assert_output(first, expected(model, -0.1, 0.0, 4000.0), 4000.0, stamp + 1, 'rear_left')
+    assert_output(second, expected(model, 0.1, 0.0, 4000.0), 4000.0, stamp + 2, 'rear_left')
+    spin_for(probe.executor, 0.2)
+    assert all(len(probe.forces[f'{w}/force']) == (3 if w == 'rear_left' else 1)
+               for w in WHEELS)
 
 
 def test_velocity_topic_replaces_the_speed_parameter(running):
@@ -213,6 +236,11 @@ def test_atomic_sets_apply_all_or_nothing(running):
     stamp, msg = send_and_wait(probe, 'front_left', -0.1, 0.02, 4000.0)
     assert_output(msg, expected(make_model('magic_formula'), -0.1, 0.02, 4000.0), 4000.0,
                   stamp, 'front_left')
+    # rclpy applies use_sim_time in its own callback before the node's: undone on rejection.
+    node, _ = running
+    result = probe.set_atomically(use_sim_time=True, model='nope')
+    assert not result.successful and not node.get_clock().ros_time_is_active
+    assert probe.get('use_sim_time') == [False]
     result = probe.set_atomically(model='modified_dugoff', modified_dugoff__mu0=0.7,
                                   modified_dugoff__cornering_stiffness=30000.0)
     assert result.successful
@@ -442,7 +470,9 @@ class LinearFileModel(TireModel):
 
     def _evaluate(self, inputs):
         k = self._params['stiffness']
-        return k * inputs.slip_ratio, -k * inputs.slip_angle, 0.0 * inputs.slip_angle
+        # kappa = 0.75 gives an infinite force, to show a model failure costs one output.
+        fx = np.where(inputs.slip_ratio == 0.75, np.inf, k * inputs.slip_ratio)
+        return fx, -k * inputs.slip_angle, 0.0 * inputs.slip_angle
 
 
 def test_a_new_model_with_a_string_parameter_needs_no_node_change(context, monkeypatch):
@@ -462,6 +492,14 @@ def test_a_new_model_with_a_string_parameter_needs_no_node_change(context, monke
                                     linear_file__stiffness=200.0).successful
         stamp, msg = send_and_wait(probe, 'rear_right', 0.1, 0.2, 3000.0)
         assert_output(msg, (20.0, -40.0, 0.0), 3000.0, stamp, 'rear_right')  # 200 * 0.1
+        before = node.counters('rear_right')
+        probe.send('rear_right', stamp + 1, 0.75, 0.0, 3000.0)
+        assert spin_until(executor, lambda: node.counters('rear_right').model_errors
+                          == before.model_errors + 1, 5.0)
+        assert 'non-finite' in node.counters('rear_right').last_problem
+        stamp, msg = send_and_wait(probe, 'rear_right', -0.1, 0.0, 3000.0)
+        assert_output(msg, (-20.0, 0.0, 0.0), 3000.0, stamp, 'rear_right')
+        assert len(probe.forces['rear_right/force']) == 2  # none for the failed sample
     finally:
         probe.destroy()
         executor.remove_node(node)

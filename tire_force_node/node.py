@@ -18,20 +18,25 @@ is generic over :data:`tire_force_node.models.MODEL_CLASSES` (see
 on-set callback, which builds the new immutable :class:`NodeState`; it replaces the old one
 in the post-set callback, once rclpy has accepted the set. Messages and parameter services
 run in one SingleThreadedExecutor, so a message sees either the old or the new state.
+
+Accepted slips are queued with the state of their arrival and answered in batches (one
+vectorized model call per batch, :mod:`tire_force_node.batch`): when every wheel has a
+queued slip, when a wheel's next slip comes, before a parameter change is applied, or
+BATCH_WAIT_S after the first queued slip, whichever comes first.
 """
 
 from __future__ import annotations
 
 from functools import partial
-import math
 import signal
 import time
-from typing import Any, Dict, List, Optional, Sequence, Tuple
+from typing import Any, Dict, List, NamedTuple, Optional, Sequence, Set, Tuple
 
 from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import TwistStamped, Vector3Stamped, WrenchStamped
 from rcl_interfaces.msg import SetParametersResult
 import rclpy
+from rclpy.clock import Clock, ClockType
 from rclpy.exceptions import ParameterException
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
@@ -40,7 +45,7 @@ from rclpy.publisher import Publisher
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 from rclpy.signals import SignalHandlerOptions
 
-from tire_force_node import conversion
+from tire_force_node import batch, conversion
 from tire_force_node.diagnostics import Throttle, wheel_status, WheelCounters
 from tire_force_node.models import TireModel
 from tire_force_node.ros_parameters import (check_wheels, NodeState, ParameterTable,
@@ -49,6 +54,8 @@ from tire_force_node.wheel_inputs import WheelInputs
 
 NODE_NAME = 'tire_force_node'
 DIAGNOSTICS_PERIOD_S = 1.0
+#: Longest wait of a queued slip for the other wheels' slips of its cycle, s.
+BATCH_WAIT_S = 0.001
 #: Shortest time between two log lines about the same problem of the same wheel, s.
 LOG_THROTTLE_S = 5.0
 #: spin_once timeout, s: how long a stop signal may wait for the loop to notice it.
@@ -79,6 +86,15 @@ class Wheel:
         self.output = WrenchStamped()
 
 
+class QueuedSlip(NamedTuple):
+    """An accepted slip message with a fresh load, waiting for its batch."""
+
+    wheel: Wheel
+    state: NodeState
+    stamp_ns: int
+    sample: batch.Sample
+
+
 class TireForceNode(Node):
     """Compute per-wheel tire forces with the model chosen by the ``model`` parameter."""
 
@@ -90,9 +106,14 @@ class TireForceNode(Node):
         start (params file, ``-p``) is invalid; the text names the parameter.
         """
         super().__init__(node_name, **kwargs)
+        # Slips waiting for their batch: at most one per wheel, answered when every wheel
+        # has one, or BATCH_WAIT_S after the first, whichever is first.
+        self._queue: List[QueuedSlip] = []
+        self._queued_wheels: Set[str] = set()
+        self._flush_armed = False
         self._declaring = True
         self._table: Optional[ParameterTable] = None
-        self._pending: Optional[Tuple[Dict[str, Any], NodeState]] = None
+        self._prepared: Optional[Tuple[Dict[str, Any], NodeState]] = None
         self._throttle = Throttle(LOG_THROTTLE_S)
         # Registered before any declaration, so values from a params file are validated.
         self.add_on_set_parameters_callback(self._validate_parameters)
@@ -110,6 +131,11 @@ class TireForceNode(Node):
         input_qos = qos_profile(values['input_reliability'], values['input_depth'])
         self._output_qos = qos_profile(values['output_reliability'], values['output_depth'])
         self._wheels: List[Wheel] = []
+        # One-shot (reset when armed, cancelled when fired or flushed), on the steady clock
+        # so that it also runs when simulated time stands still.
+        self._flush_timer = self.create_timer(BATCH_WAIT_S, self._on_flush_timer,
+                                              clock=Clock(clock_type=ClockType.STEADY_TIME),
+                                              autostart=False)
         for name in self._table.wheels:
             wheel = Wheel(name)
             wheel.force = self.create_publisher(WrenchStamped, f'{name}/force',
@@ -149,7 +175,7 @@ class TireForceNode(Node):
                 return SetParametersResult(successful=True)
             changes = {p.name: p.value for p in parameters if self._table.manages(p.name)}
             if changes:
-                self._pending = (changes, self._table.update(self._state, changes))
+                self._prepared = (changes, self._table.update(self._state, changes))
             return SetParametersResult(successful=True)
         except ValueError as error:
             self._restore_time_source(parameters)
@@ -168,11 +194,12 @@ class TireForceNode(Node):
         changes = {p.name: p.value for p in parameters if self._table.manages(p.name)}
         if not changes:
             return
-        pending, self._pending = self._pending, None
-        if pending is None or pending[0] != changes:
+        prepared, self._prepared = self._prepared, None
+        if prepared is None or prepared[0] != changes:
             # Not prepared by the on-set callback for this very set: build it now.
-            pending = (changes, self._table.update(self._state, changes))
-        old, self._state = self._state, pending[1]
+            prepared = (changes, self._table.update(self._state, changes))
+        self._flush()  # queued slips came before the change: answer them as they were
+        old, self._state = self._state, prepared[1]
         if old.active != self._state.active:
             self.get_logger().info(f'model: {old.active} -> {self._state.active}')
         if old.publish_all_models != self._state.publish_all_models:
@@ -230,43 +257,73 @@ class TireForceNode(Node):
             return
         if normal_load <= 0.0:
             counters.airborne += 1
-        speed = wheel.inputs.speed_or(state.speed)
-        frame_id = state.frame_id(wheel.name)
-        forces = self._forces(wheel, state.model, slip, normal_load, speed)
-        if forces is None:
-            return
-        clamped = state.model.clamp_counts(slip.slip_ratio, slip.slip_angle, normal_load,
-                                           speed, slip.camber)
-        if any(clamped.values()):
-            names = ', '.join(name for name, count in clamped.items() if count)
-            self._problem(wheel, 'clamped', f'{wheel.name}/slip at '
-                          f'{_stamp_text(slip.stamp_ns)}: {names} clamped to the model range')
-        fz = conversion.published_load(normal_load)
-        wheel.force.publish(conversion.fill_wrench_stamped(
-            wheel.output, slip.stamp_ns, frame_id, forces[0], forces[1], fz, forces[2]))
-        counters.outputs += 1
-        for model, publisher in wheel.per_model.items():
-            other = self._forces(wheel, state.models[model], slip, normal_load, speed)
-            if other is not None:
-                publisher.publish(conversion.fill_wrench_stamped(
-                    wheel.output, slip.stamp_ns, frame_id, other[0], other[1], fz, other[2]))
+        if wheel.name in self._queued_wheels:
+            self._flush()  # a wheel's second slip: answer the first one now
+        # The state is taken now: a parameter set after this message does not apply to it.
+        self._queue.append(QueuedSlip(wheel, state, slip.stamp_ns, batch.Sample(
+            slip.slip_ratio, slip.slip_angle, normal_load, wheel.inputs.speed_or(state.speed),
+            slip.camber)))
+        self._queued_wheels.add(wheel.name)
+        if len(self._queued_wheels) == len(self._wheels):
+            self._flush()  # every wheel's slip of this cycle is here
+        elif not self._flush_armed:
+            self._flush_armed = True
+            self._flush_timer.reset()
 
-    def _forces(self, wheel: Wheel, model: TireModel, slip: conversion.SlipInput,
-                normal_load: float, speed: float) -> Optional[Tuple[float, float, float]]:
-        """Return finite (Fx, Fy, Mz) of ``model``, or count a model error and None."""
-        try:
-            fx, fy, mz = model.forces(slip.slip_ratio, slip.slip_angle, normal_load, speed,
-                                      slip.camber)
-            forces = (float(fx), float(fy), float(mz))
-        except Exception as error:  # a failing model must not stop the node
-            reason = f'{type(error).__name__}: {error}'
-        else:
-            if all(math.isfinite(v) for v in forces):
-                return forces
-            reason = f'non-finite result {forces}'
-        self._problem(wheel, 'model_errors', f'{wheel.name}: model {model.NAME} failed at '
-                      f'{_stamp_text(slip.stamp_ns)} ({reason}): no output')
-        return None
+    def _on_flush_timer(self) -> None:
+        self._flush()
+
+    def _flush(self) -> None:
+        """Compute and publish every queued slip, one model call per state and model."""
+        if self._flush_armed:
+            self._flush_armed = False
+            self._flush_timer.cancel()
+        queue, self._queue = self._queue, []
+        self._queued_wheels.clear()
+        start = 0
+        while start < len(queue):
+            end = start + 1
+            while end < len(queue) and queue[end].state is queue[start].state:
+                end += 1
+            self._answer(queue[start:end])
+            start = end
+
+    def _answer(self, items: Sequence['QueuedSlip']) -> None:
+        """Publish the outputs of queued slips that share one state."""
+        state = items[0].state
+        samples = [item.sample for item in items]
+        results = batch.evaluate(state.model, samples)
+        clamped = batch.clamped_inputs(state.model, samples)
+        for item, result, names in zip(items, results, clamped):
+            wheel = item.wheel
+            if isinstance(result, str):
+                self._model_error(item, state.model, result)
+                continue
+            if names:
+                self._problem(wheel, 'clamped', f'{wheel.name}/slip at '
+                              f'{_stamp_text(item.stamp_ns)}: {", ".join(names)} clamped to '
+                              'the model range')
+            wheel.force.publish(self._output(item, state, result))
+            wheel.counters.outputs += 1
+        if not state.publish_all_models:
+            return
+        for name, model in state.models.items():
+            for item, result in zip(items, batch.evaluate(model, samples)):
+                publisher = item.wheel.per_model.get(name)
+                if isinstance(result, str):
+                    self._model_error(item, model, result)
+                elif publisher is not None:
+                    publisher.publish(self._output(item, state, result))
+
+    def _output(self, item: 'QueuedSlip', state: NodeState,
+                forces: batch.Forces) -> WrenchStamped:
+        return conversion.fill_wrench_stamped(
+            item.wheel.output, item.stamp_ns, state.frame_id(item.wheel.name), forces[0],
+            forces[1], conversion.published_load(item.sample.normal_load), forces[2])
+
+    def _model_error(self, item: 'QueuedSlip', model: TireModel, reason: str) -> None:
+        self._problem(item.wheel, 'model_errors', f'{item.wheel.name}: model {model.NAME} '
+                      f'failed at {_stamp_text(item.stamp_ns)} ({reason}): no output')
 
     def _problem(self, wheel: Wheel, counter: str, text: str) -> None:
         """Count a problem of ``wheel`` under ``counter`` and log it, throttled."""
@@ -295,6 +352,11 @@ class TireForceNode(Node):
                 state.active, speed_source, wheel.counters, wheel.reported, period_s))
             wheel.reported = wheel.counters.snapshot()
         self._diagnostics.publish(array)
+
+    def destroy_node(self) -> None:
+        """Answer the queued slips, then destroy the node."""
+        self._flush()
+        super().destroy_node()
 
     def counters(self, wheel: str) -> WheelCounters:
         """Return a copy of the counters of ``wheel`` (for tests and tools)."""
