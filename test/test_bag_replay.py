@@ -148,9 +148,13 @@ def test_attached_node_with_rejected_and_stale_slips(tmp_path, attached_node):
     (['{bag}', '{tmp}/out', '--switch', 'soon:dugoff'], 'expected T:MODEL'),
     (['{bag}', '{tmp}/out', '--params-file', '{tmp}/none.yaml'], 'no such parameter file'),
     (['{tmp}/empty', '{tmp}/out'], "missing the node's input topics"),
+    (['{tmp}/truncated', '{tmp}/out'], 'truncated or corrupted'),
 ])
 def test_bad_arguments_fail_before_starting(tmp_path, args, needle):
     bag = make_drive_bag(tmp_path / 'drive', rate=10.0, duration=0.5)
+    damaged = make_drive_bag(tmp_path / 'truncated', 'mcap', rate=10.0, duration=0.5)
+    file = damaged / 'truncated.mcap'
+    file.write_bytes(file.read_bytes()[:file.stat().st_size // 2])
     write_messages(tmp_path / 'empty', 'sqlite3', [
         ('/other', topics.WRENCH_STAMPED, T0, wheel_messages('w', [(T0, 0, 0, 1, None)])[0][3])])
     done = run_tool('tire_force_replay', *[a.format(tmp=tmp_path, bag=bag) for a in args])

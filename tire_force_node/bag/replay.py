@@ -112,16 +112,20 @@ def read_inputs(bag: BagReader, namespace: str, wheels: Sequence[str]) -> List[G
     readers = {'slip': conversion.slip_from_msg, 'load': conversion.load_from_msg,
                'velocity': conversion.speed_from_msg}
     inputs = []
-    for topic, log_time, raw in bag.messages(list(wanted)):
-        wheel, kind = wanted[topic]
-        with reading(bag.path, topic):
-            message = deserialize(raw, topics.TOPIC_TYPES[kind])
-        stamp = message.header.stamp.sec * conversion.NS_PER_S + message.header.stamp.nanosec
-        try:
-            value = readers[kind](message)
-        except conversion.InputError:
-            value = None
-        inputs.append(Input(topic, wheel, kind, log_time, stamp, bytes(raw), value))
+    total = sum(bag.counts.get(topic, 0) for topic in wanted)
+    with progress(total, f'reading {bag.path.name}') as bar:
+        for topic, log_time, raw in bag.messages(list(wanted)):
+            wheel, kind = wanted[topic]
+            with reading(bag.path, topic):
+                message = deserialize(raw, topics.TOPIC_TYPES[kind])
+            stamp = message.header.stamp.sec * conversion.NS_PER_S + \
+                message.header.stamp.nanosec
+            try:
+                value = readers[kind](message)
+            except conversion.InputError:
+                value = None
+            inputs.append(Input(topic, wheel, kind, log_time, stamp, bytes(raw), value))
+            bar.update()
     order = {wheel: i for i, wheel in enumerate(wheels)}
     inputs.sort(key=lambda m: (m.stamp, KIND_ORDER[m.kind], order[m.wheel]))
     groups: List[Group] = []
@@ -161,9 +165,11 @@ def copy_other_topics(bag: BagReader, writer: BagWriter, namespace: str,
     for topic in others:
         writer.add_topic(topic, bag.topics[topic])
     count = 0
-    for topic, log_time, raw in bag.messages(others):
-        writer.write(topic, log_time, bytes(raw))
-        count += 1
+    with progress(sum(bag.counts.get(t, 0) for t in others), 'copying other topics') as bar:
+        for topic, log_time, raw in bag.messages(others):
+            writer.write(topic, log_time, bytes(raw))
+            count += 1
+            bar.update()
     return count
 
 
