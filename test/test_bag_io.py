@@ -12,6 +12,7 @@ from tire_force_node.bag.errors import BagError
 from tire_force_node.bag.store import BagReader, MESSAGES, TYPESTORE
 from tire_force_node.conversion import build_wrench_stamped
 from tire_force_node.models import make_model
+import yaml
 
 STORAGES = ('sqlite3', 'mcap')
 SLIP = decode.KINDS['slip']
@@ -294,3 +295,18 @@ def test_paths_that_are_not_bags(tmp_path):
     with pytest.raises(BagError, match='drive: cannot read the bag'):
         with BagReader(bag):
             pass
+
+
+def test_sqlite_counts_of_metadata_yaml_are_not_trusted_over_the_database(tmp_path):
+    # A metadata.yaml that undercounts one topic (7 instead of 50) and overcounts another:
+    # the .db3 holds every record and both paths read them all.
+    bag = make_drive_bag(tmp_path / 'drive', 'sqlite3', rate=25.0, duration=2.0)
+    metadata = bag / 'metadata.yaml'
+    document = yaml.safe_load(metadata.read_text())
+    entries = document['rosbag2_bagfile_information']['topics_with_message_count']
+    entries[0]['message_count'], entries[1]['message_count'] = 7, 90
+    metadata.write_text(yaml.safe_dump(document))
+    fast, slow = read_all(bag, True), read_all(bag, False)
+    assert_same(fast, slow)
+    for topic in (entries[0]['topic_metadata']['name'], entries[1]['topic_metadata']['name']):
+        assert fast[topic].fast and len(fast[topic]) == fast[topic].total == 50

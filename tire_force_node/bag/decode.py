@@ -18,7 +18,7 @@ counted, with the reason of the first one, in both paths. Arrays are in header-s
 
 from __future__ import annotations
 
-from dataclasses import astuple, dataclass, field, is_dataclass
+from dataclasses import astuple, dataclass, is_dataclass
 import itertools
 from typing import Any, Callable, Dict, List, Mapping, Optional, Tuple
 
@@ -81,7 +81,6 @@ class TopicData:
     reason: Optional[str] = None
     fast: bool = False
     fallback_reason: str = ''
-    extra: Dict[str, Any] = field(default_factory=dict)
 
     def __len__(self) -> int:
         """Return the number of accepted messages."""
@@ -170,8 +169,8 @@ def read_topics(bag: BagReader, wanted: Mapping[str, Kind], fast: bool = True,
 class _FastTopic:
     """Arrays being filled by the fast path for one topic."""
 
-    def __init__(self, topic: str, kind: Kind, total: int) -> None:
-        self.topic, self.kind, self.total = topic, kind, total
+    def __init__(self, topic: str, kind: Kind, total: int, exact: bool) -> None:
+        self.topic, self.kind, self.total, self.exact = topic, kind, total, exact
         self.paths = _FIELD_PATHS[kind.name]
         self.stamp = np.empty(total, np.int64)
         self.columns = {name: np.empty(total) for name in kind.columns}
@@ -190,8 +189,10 @@ class _FastTopic:
         for path in self.paths:
             ok &= np.isfinite(parts[path])
         self.seen += len(block)
-        if self.seen > self.total:
-            raise NotFixedLayout('more records than the bag counts')
+        if self.seen > self.stamp.size:
+            if self.exact:
+                raise NotFixedLayout('more records than the bag counts')
+            self._grow(max(2 * self.stamp.size, self.seen))
         accepted = int(np.count_nonzero(ok))
         if accepted < len(block) and self.first_rejected is None:
             self.first_rejected = block[int(np.argmin(ok))].tobytes()
@@ -201,10 +202,20 @@ class _FastTopic:
             self.columns[name][self.filled:end] = parts[path][ok]
         self.filled, self.excluded = end, self.excluded + len(block) - accepted
 
+    def _grow(self, size: int) -> None:
+        """Make room for ``size`` records (metadata.yaml counted fewer)."""
+        def grown(array: np.ndarray) -> np.ndarray:
+            bigger = np.empty(size, array.dtype)
+            bigger[:self.filled] = array[:self.filled]
+            return bigger
+        self.stamp = grown(self.stamp)
+        self.columns = {name: grown(column) for name, column in self.columns.items()}
+
     def result(self) -> TopicData:
         """Return the decoded topic; raise ``NotFixedLayout`` if records were missed."""
-        if self.seen != self.total:
+        if self.seen != self.total and self.exact:
             raise NotFixedLayout(f'{self.seen} records read, the bag counts {self.total}')
+        self.total = self.seen  # every record was read: this is the count
         reason = None
         if self.first_rejected is not None:
             reason = _rejection(self.kind, deserialize(self.first_rejected,
@@ -218,8 +229,8 @@ def _read_fast(bag: BagReader, wanted: Mapping[str, Kind],
                advance: Callable[[int], Any]) -> Dict[str, Any]:
     """Return {topic: TopicData, or the reason it needs the fallback}."""
     storage, files = bag.storage_readers()
-    state = {topic: _FastTopic(topic, kind, bag.counts.get(topic, 0))
-             for topic, kind in wanted.items()}
+    state = {topic: _FastTopic(topic, kind, bag.counts.get(topic, 0),
+                               bag.counts_from_storage) for topic, kind in wanted.items()}
     failed: Dict[str, str] = {}
     for topic, block in record_blocks(storage, files, list(wanted)):
         if topic in failed:
@@ -272,7 +283,7 @@ def _read_fallback(bag: BagReader, wanted: Mapping[str, Kind],
     advance(sum(count.values()) % 4096)
     results = {}
     for topic, kind in wanted.items():
-        if count[topic] != bag.counts.get(topic, 0):
+        if count[topic] != bag.counts.get(topic, 0) and bag.counts_from_storage:
             raise BagError(bag.path, f'read {count[topic]} messages, the bag lists '
                            f'{bag.counts.get(topic, 0)} (truncated or corrupted?)', topic)
         table = np.array(rows[topic], dtype=float).reshape(-1, 1 + len(kind.columns))

@@ -163,6 +163,9 @@ class BagReader:
                            '.db3 or .mcap file')
         self.topics: Dict[str, str] = {}
         self.counts: Dict[str, int] = {}
+        #: False when ``counts`` come from metadata.yaml, not from the storage itself: then
+        #: a reader that reads every record of a topic trusts its own count.
+        self.counts_from_storage = True
         self._library: Optional[Reader] = None
         self._sqlite: List[SqliteFile] = []
 
@@ -175,14 +178,23 @@ class BagReader:
             if not self._sqlite:
                 with reading(self.path):
                     self._list(self.library.connections)
-                self.counts = {}
-                for connection in self.library.connections:
-                    self.counts[connection.topic] = (self.counts.get(connection.topic, 0)
-                                                     + connection.msgcount)
+                self._count_library()
         except BaseException:
             self.__exit__()
             raise
         return self
+
+    def _count_library(self) -> None:
+        """Count each topic's messages: from an mcap file's own statistics where it has them."""
+        kind, files = self.storage_readers()
+        counted = [c for f in files for c in f.connections] if kind == 'mcap' \
+            else self.library.connections
+        # A bag directory's counts come from its metadata.yaml, except for mcap files.
+        self.counts_from_storage = kind == 'mcap' or not self.path.is_dir()
+        self.counts = {}
+        for connection in counted:
+            self.counts[connection.topic] = self.counts.get(connection.topic, 0) + \
+                connection.msgcount
 
     def _open_sqlite(self, files: Sequence[Path], counts: Optional[Dict[str, int]]) -> None:
         with reading(self.path):
@@ -191,6 +203,7 @@ class BagReader:
                 self.__exit__()  # let the library report the unsupported format
                 return
             self._list([c for f in self._sqlite for c in f.connections])
+            self.counts_from_storage = counts is None
             if counts is None:
                 counts = {}
                 for file in self._sqlite:
