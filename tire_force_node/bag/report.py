@@ -194,6 +194,7 @@ def plot_force_vs_slip(comparison: Comparison, models: Dict[str, TireModel],
                 curve = component(model.forces(kappa, alpha, load, speed), force)
                 ax.plot(grid, curve, '-', linewidth=1.4, label=name)
             ax.set_xlabel(label)
+            ax.locator_params(axis='x', nbins=5)
             ax.set_ylabel(f'{force.upper()[0]}{force[1]} [N]')
             ax.set_title(f'Fz {low:.0f}–{high:.0f} N (curves at {load:.0f} N)', fontsize=9)
             ax.grid(True, alpha=0.3)
@@ -254,12 +255,16 @@ def plot_errors(comparison: Comparison, target: Path) -> Path:
     figure, axes = plt.subplots(1, 2, figsize=(11, 3.8), layout='constrained')
     for column, force in enumerate(('fx', 'fy')):
         ax = axes[column]
-        for label in comparison.labels:
-            errors = np.concatenate([
-                (component(s.forces[label], force) - s.reference[force])[s.has_reference]
-                for s in comparison.series.values()])
-            if errors.size:
-                ax.hist(errors, bins=60, histtype='step', linewidth=1.4, label=label)
+        errors = {label: np.concatenate([
+            (component(s.forces[label], force) - s.reference[force])[s.has_reference]
+            for s in comparison.series.values()]) for label in comparison.labels}
+        every = np.concatenate(list(errors.values()))
+        if every.size == 0:
+            continue
+        # One set of bins for every model, so the heights compare.
+        bins = np.linspace(every.min(), every.max() + 1e-9, 81)
+        for label, values in errors.items():
+            ax.hist(values, bins=bins, histtype='step', linewidth=1.4, label=label)
         ax.set_xlabel(f'{force.upper()[0]}{force[1]} error, model − {comparison.reference} '
                       f'[{_UNITS[force]}]')
         ax.set_ylabel('samples')
