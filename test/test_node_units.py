@@ -336,3 +336,14 @@ def test_fill_wrench_stamped_equals_build():
     args = (7 * NS + 25, 'rear_left', -1200.5, 300.25, 4000.0, -12.0)
     assert conversion.fill_wrench_stamped(reused, *args) == conversion.build_wrench_stamped(
         classes, *args)
+
+
+def test_readme_documents_every_node_parameter():
+    text = (ROOT / 'README.md').read_text()
+    section = text[text.index('## The node'):]
+    section = section[:section.index('\n## ', 1)]
+    for setting in NODE_SETTINGS:
+        assert f'`{setting.name}`' in section, setting.name
+    for name in ('W/slip', 'W/load', 'W/velocity', 'W/force', '/diagnostics', 'use_sim_time',
+                 'W.frame_id', '<model>.<param>'):
+        assert f'`{name}`' in section, name
