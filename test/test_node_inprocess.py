@@ -450,6 +450,10 @@ def test_use_sim_time(context):
         probe.slip['front_left'].publish(slip_msg(0, -0.05, 0.0))
         assert spin_until(executor, lambda: node.counters('front_left').stale
                           == before.stale + 1, 5.0)
+        # Stamped messages are answered while simulated time stands still.
+        stamp, msg = send_and_wait(probe, 'front_left', -0.05, 0.01, 4000.0)
+        assert_output(msg, expected(make_model('magic_formula'), -0.05, 0.01, 4000.0), 4000.0,
+                      stamp, 'front_left')
     finally:
         probe.destroy()
         executor.remove_node(node)
