@@ -13,7 +13,8 @@ over the same bag, each timed end to end from opening the bag:
 Then, in a fresh process each, the peak memory of the fast read against the size of the
 numeric arrays it returns: traced by ``tracemalloc`` (numpy reports its buffers to it) and
 as peak RSS growth (which also counts sqlite's page cache and the interpreter's own).
-Goals: fast/baseline >= 5x; peak memory < 2x the arrays.
+Baseline and fast path alternate (--repeat times, medians reported). Goals: fast/baseline
+>= 5x; peak memory < 2x the arrays.
 
     .venv/bin/python bench/bench_bag_read.py                 # the README figures
     .venv/bin/python bench/bench_bag_read.py --rate 200      # a quick look (< 1M messages)
@@ -24,6 +25,7 @@ from __future__ import annotations
 import argparse
 import json
 from pathlib import Path
+import statistics
 import subprocess
 import sys
 import tempfile
@@ -122,6 +124,8 @@ def main() -> int:
                         'messages in 84 s)')
     parser.add_argument('--storage', choices=('sqlite3', 'mcap', 'both'), default='both')
     parser.add_argument('--keep', type=Path, help='folder to keep (and reuse) the bags in')
+    parser.add_argument('--repeat', type=int, default=3,
+                        help='timed runs of baseline and fast path each (default 3)')
     parser.add_argument('--child', type=Path, help=argparse.SUPPRESS)
     parser.add_argument('--traced', action='store_true', help=argparse.SUPPRESS)
     args = parser.parse_args()
@@ -132,7 +136,7 @@ def main() -> int:
     folder = args.keep or Path(tempfile.mkdtemp(prefix='bench_bag_read.'))
     folder.mkdir(parents=True, exist_ok=True)
     print('| storage | messages | rosbags deserialize_cdr [msg/s] | tool fallback [msg/s] | '
-          'tool fast path [msg/s] | fast / rosbags | peak traced / arrays | '
+          'tool fast path [msg/s] | fast / rosbags (range) | peak traced / arrays | '
           'peak RSS growth / arrays |')
     print('|---|---:|---:|---:|---:|---:|---:|---:|')
     for storage in storages:
@@ -145,14 +149,19 @@ def main() -> int:
             for name, column in data.values.items():
                 assert (column == slow[topic].values[name]).all(), (topic, name)
         del slow
-        rates = {
-            'baseline': count / timed(baseline, path),
-            'fallback': count / timed(tool_read, path, False),
-            'fast': count / timed(tool_read, path, True),
-        }
+        # Baseline and fast path alternate, REPEAT times each: the machine's load then
+        # falls on both alike; the medians are reported, the ratio's range beside them.
+        runs = [(timed(baseline, path), timed(tool_read, path, True))
+                for _ in range(args.repeat)]
+        base_s = statistics.median(r[0] for r in runs)
+        fast_s = statistics.median(r[1] for r in runs)
+        ratios = sorted(b / f for b, f in runs)
+        rates = {'baseline': count / base_s, 'fast': count / fast_s,
+                 'fallback': count / timed(tool_read, path, False)}
         traced, rss = memory(path, True), memory(path, False)
         print(f'| {storage} | {count:,} | {rates["baseline"]:,.0f} | {rates["fallback"]:,.0f} '
-              f'| {rates["fast"]:,.0f} | {rates["fast"] / rates["baseline"]:.1f}x | '
+              f'| {rates["fast"]:,.0f} | {base_s / fast_s:.1f}x ({ratios[0]:.1f}–'
+              f'{ratios[-1]:.1f}) | '
               f'{traced["traced_peak"] / traced["arrays"]:.2f} '
               f'({traced["traced_peak"] / 1e6:.1f} / {traced["arrays"] / 1e6:.1f} MB) | '
               f'{rss["rss_growth"] / rss["arrays"]:.2f} '
