@@ -101,3 +101,40 @@ def test_mu0_scales_saturated_force():
     for mu0 in (0.3, 0.9, 1.2):
         fx, _, _ = make_model('dugoff', mu0=mu0).forces(-1.0, 0.0, 5000.0, speed=10.0)
         assert fx == pytest.approx(-mu0 * (1 - AS * 10.0) * 5000.0, rel=1e-12)
+
+
+@pytest.mark.parametrize('speed', [5.0, 15.0, 30.0])
+def test_modified_keeps_the_lateral_sign_at_any_slip_angle(speed):
+    # Unlimited, g_y = (mu - 1.6)|tan a| + 1.5 < 0 beyond about 57 deg: Fy would flip sign.
+    alpha = np.radians(np.linspace(0.5, 89.9, 400))
+    fy = make_model('modified_dugoff').forces(0.0, alpha, 4000.0, speed=speed).fy
+    plain = make_model('dugoff').forces(0.0, alpha, 4000.0, speed=speed).fy
+    # Where Dugoff has grip left (mu = mu0 (1 - As Vs) > 0) the modified force is negative
+    # too; where sliding speed has taken all friction both are zero.
+    assert np.all(fy <= 0.0)
+    np.testing.assert_array_equal(fy < 0.0, plain < 0.0)
+    assert np.count_nonzero(plain < 0.0) > 100
+
+
+def test_modified_correction_is_held_beyond_the_papers_range():
+    # Beyond |kappa| = 1 and 20 deg the factors keep their value at the range end.
+    # Pure lateral at 30 deg, u = 0 (mu = mu0 = 0.83):
+    # g_y = (0.83 - 1.6) tan(20 deg) + 1.5 = -0.77 * 0.363970 + 1.5 = 1.219743
+    model = make_model('modified_dugoff')
+    plain = make_model('dugoff')
+    alpha = math.radians(30.0)
+    ratio = model.forces(0.0, alpha, 4000.0, speed=0.0).fy / plain.forces(
+        0.0, alpha, 4000.0, speed=0.0).fy
+    assert ratio == pytest.approx(1.219743, rel=1e-6)
+    # Driving slip kappa = 4, u = 0: g_x(|kappa| = 1) = (1.15 - 0.6225) - (1.63 - 0.6225) + 1.5
+    # = 1.02 exactly (mu = 0.83, 0.75 mu = 0.6225); unlimited it would be 16.9.
+    ratio = model.forces(4.0, 0.0, 4000.0, speed=0.0).fx / plain.forces(
+        4.0, 0.0, 4000.0, speed=0.0).fx
+    assert ratio == pytest.approx(1.02, rel=1e-12)
+
+
+def test_modified_factors_never_negative():
+    # gx_constant = 0.1 makes g_x = 0.5275 - 1.0075 + 0.1 < 0 at |kappa| = 1: clamped to 0.
+    model = make_model('modified_dugoff', gx_constant=0.1)
+    fx = model.forces(-1.0, 0.0, 4000.0, speed=0.0).fx
+    assert fx == 0.0

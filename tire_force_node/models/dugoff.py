@@ -17,16 +17,24 @@ lock-up (kappa = -1). The modified model (eqs 10-17) multiplies Fx by g_x and Fy
     g_y = (mu - p) * |tan(alpha)| + q                            (1.6, 1.5)
 
 with absolute values so the forces stay odd in each slip (for braking they are the paper's
-factors exactly). Both models give Mz = 0.
+factors exactly). The paper tuned g_x and g_y on its sweeps only (|kappa| <= 1, |alpha| <=
+20 deg): outside them the quadratic g_x grows without bound under driving slip and g_y turns
+negative near 57 deg, which would flip the lateral force. So the factors are evaluated with
+their slip arguments limited to that range and are never negative. Both models give Mz = 0.
 """
 
 from __future__ import annotations
 
+import math
 from typing import Tuple
 
 import numpy as np
 
 from tire_force_node.models.base import Inputs, Parameter, safe_divide, TireModel
+
+#: The paper's range for its correction factors: braking slip 0..1, slip angle 0..20 deg.
+CORRECTION_MAX_SLIP_RATIO = 1.0
+CORRECTION_MAX_TAN_SLIP_ANGLE = math.tan(math.radians(20.0))
 
 DUGOFF_PARAMETERS = (
     Parameter('longitudinal_stiffness', 80000.0, 'N',
@@ -95,9 +103,10 @@ class ModifiedDugoff(TireModel):
     def _evaluate(self, inputs: Inputs) -> Tuple[np.ndarray, np.ndarray, np.ndarray]:
         p = self._params
         fx, fy, mu = dugoff_forces(p, inputs)
-        s = np.abs(inputs.slip_ratio)
-        t = np.abs(np.tan(inputs.slip_angle))
+        s = np.minimum(np.abs(inputs.slip_ratio), CORRECTION_MAX_SLIP_RATIO)
+        t = np.minimum(np.abs(np.tan(inputs.slip_angle)), CORRECTION_MAX_TAN_SLIP_ANGLE)
         g_x = ((p['gx_quadratic'] - p['gx_quadratic_mu'] * mu) * s * s
                - (p['gx_linear'] - p['gx_linear_mu'] * mu) * s + p['gx_constant'])
         g_y = (mu - p['gy_linear']) * t + p['gy_constant']
-        return fx * g_x, fy * g_y, np.zeros_like(fx)
+        # A negative factor would reverse the force: the correction can only scale it down.
+        return fx * np.maximum(g_x, 0.0), fy * np.maximum(g_y, 0.0), np.zeros_like(fx)
