@@ -208,6 +208,11 @@ BAD_INPUTS = {
         ('/front_left/load', topics.WRENCH_STAMPED, T0, load(T0, 1.0))]), [],
         ['topic /front_left/slip: has message type geometry_msgs/msg/WrenchStamped, '
          'expected geometry_msgs/msg/Vector3Stamped']),
+    'no fresh load': (lambda tmp: write_messages(tmp / 'b', 'sqlite3', [  # load 5 ms early
+        ('/front_left/load', topics.WRENCH_STAMPED, T0, load(T0, 3000.0)),
+        ('/front_left/slip', topics.VECTOR3_STAMPED, T0 + DT // 2, slip(T0 + DT // 2, 0.1,
+                                                                        0.0))]),
+        ['--load-timeout', '0.001'], ['b: no usable samples']),
     'unknown reference': (lambda tmp: hand_bag(tmp / 'b'), ['--reference', 'pacejka'],
                           ["--reference 'pacejka'"]),
     'bad variant file': (lambda tmp: hand_bag(tmp / 'b'), ['--variant', 'v=/no/such.yaml'],

@@ -126,6 +126,9 @@ def load_bag(path: Path, reference: str, namespace: str = '',
                                        topic(source))
         if topic('force') is not None:
             inputs.recorded[wheel] = topic('force')
+    if not any(len(samples) for samples in inputs.samples.values()):
+        raise BagError(path, 'no usable samples: every slip message was excluded or has no '
+                       f'load within load_timeout {load_timeout:g} s')
     return inputs
 
 
