@@ -133,3 +133,13 @@ def test_table_is_odd_in_both_slips():
     np.testing.assert_allclose(neg_a.fy, -pos.fy, atol=1e-9)
     np.testing.assert_allclose(neg_a.mz, -pos.mz, atol=1e-9)
     np.testing.assert_allclose(neg_a.fx, pos.fx, atol=1e-9)
+
+
+def test_load_above_table_limit_is_counted_as_clamped():
+    model = make_model('magic_formula')
+    counts = model.clamp_counts(0.1, 0.0, [4000.0, 20000.0, 20001.0, 1e9])
+    assert counts['normal_load'] == 2
+    # The table is evaluated at 20 kN above it: the same force as at 20 kN.
+    assert model.forces(0.1, 0.0, 1e9).fx == model.forces(0.1, 0.0, 20000.0).fx
+    fixed = make_model('magic_formula', coefficients='fixed')
+    assert fixed.clamp_counts(0.1, 0.0, 1e9).get('normal_load', 0) == 0

@@ -18,17 +18,19 @@ def test_dugoff_misses_the_mf_peak(table, sweep):
     # Claim 1: Dugoff does not reach the MF peak (here by more than 15 % at every load).
     for load in paper.LOADS:
         assert table['dugoff', sweep, load].peak_error_percent < -15.0
+        # ... and its error is the larger of the two models' everywhere.
+        assert table['dugoff', sweep, load].rmse > table['modified_dugoff', sweep, load].rmse
 
 
 @pytest.mark.parametrize('sweep', ['braking', 'cornering'])
 def test_modified_dugoff_matches_mf_at_low_slip(table, sweep):
     # Claim 2: in the linear region modified Dugoff is closer to MF than Dugoff at every
-    # load, and at the lowest load within 10 % of the MF peak.
+    # load, and at the lowest load within 4 % (braking) and 10 % (cornering) of the MF peak.
     for load in paper.LOADS:
         assert (table['modified_dugoff', sweep, load].rmse_linear
                 < table['dugoff', sweep, load].rmse_linear)
     low = table['modified_dugoff', sweep, paper.LOADS[0]]
-    assert low.rmse_linear < 0.10 * low.reference_peak
+    assert low.rmse_linear < {'braking': 0.04, 'cornering': 0.10}[sweep] * low.reference_peak
     # ... and it reaches the MF peak within 6 % (Dugoff misses it by over 15 %).
     for load in paper.LOADS:
         assert abs(table['modified_dugoff', sweep, load].peak_error_percent) < 6.0

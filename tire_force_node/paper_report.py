@@ -84,7 +84,10 @@ def write_report(out: Path) -> List[Path]:
 def main(argv: Optional[Sequence[str]] = None) -> int:
     """Run the reproduction; return the process exit code."""
     parser = argparse.ArgumentParser(
-        prog='tire_force_paper', description=__doc__.strip().split('\n')[0].strip('`: '))
+        prog='tire_force_paper',
+        description="Reproduce the paper's Figs. 1-4 (PNG) and its comparison table "
+                    '(Markdown, CSV): Dugoff and modified Dugoff against the Magic Formula '
+                    'at 4000, 6000 and 8000 N.')
     parser.add_argument('--out', type=Path, default=Path('out/paper'),
                         help='output folder (default: out/paper)')
     args = parser.parse_args(argv)

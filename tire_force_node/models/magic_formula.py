@@ -25,7 +25,8 @@ from typing import Dict, Tuple
 
 import numpy as np
 
-from tire_force_node.models.base import Inputs, Parameter, safe_divide, TireModel
+from tire_force_node.models.base import (ArrayLike, Inputs, Parameter, safe_divide,
+                                         TireModel)
 
 #: Bakker, Nyborg & Pacejka (1987) coefficients per output: (C, x1 ... x8).
 BAKKER_1987: Dict[str, Tuple[float, ...]] = {
@@ -112,6 +113,16 @@ class MagicFormula(TireModel):
                   'Road friction scale: multiplies every peak D, keeps the slip stiffness',
                   minimum=0.0, maximum=3.0, minimum_inclusive=False),
     ) + _fixed_parameters()
+
+    def clamp_counts(self, slip_ratio: ArrayLike, slip_angle: ArrayLike,
+                     normal_load: ArrayLike, speed: ArrayLike = 15.0,
+                     camber: ArrayLike = 0.0) -> Dict[str, int]:
+        """Count clamped inputs; with the 1987 table, also loads above its 20 kN limit."""
+        counts = super().clamp_counts(slip_ratio, slip_angle, normal_load, speed, camber)
+        if self._params['coefficients'] == 'bakker1987':
+            load = np.asarray(normal_load, dtype=float)
+            counts['normal_load'] = int(np.count_nonzero(load > 1000.0 * BAKKER_MAX_LOAD_KN))
+        return counts
 
     def _curves(self, inputs: Inputs) -> Dict[str, Tuple[np.ndarray, ...]]:
         """Return per output (B, C, D, E, Sh, Sv) in SI slip units and the ISO sign."""
