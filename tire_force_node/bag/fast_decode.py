@@ -209,7 +209,9 @@ def _mcap_blocks(reader: Any, topics: Sequence[str]) -> Iterator[Tuple[str, Bloc
             channels.setdefault(connection.topic, []).append(connection.id)
     if not channels:
         return
-    if not reader.chunks:
+    # The chunk index and file handle are the library's reader attributes (not a
+    # documented API): without them, the library reads the file.
+    if not getattr(reader, 'chunks', None) or not hasattr(reader, 'bio'):
         for topic in channels:
             yield topic, NotFixedLayout('mcap file without a chunk index')
         return
