@@ -90,7 +90,8 @@ def build_parser() -> argparse.ArgumentParser:
                         help='set a start (or fixed) value; repeatable')
     params.add_argument('--free', type=_names, metavar='A,B,...',
                         help='parameters to fit (default: every numeric parameter that '
-                        'moves the measured forces)')
+                        'moves the measured forces and is not at its sentinel value, such '
+                        'as mf61 pressure = 0)')
     params.add_argument('--fix', type=_names, default=[], metavar='A,B,...',
                         help='parameters to hold at their start values')
     params.add_argument('--bounds', action='append', default=[], metavar='NAME=LOW:HIGH',

@@ -90,17 +90,33 @@ def numeric_parameters(model: TireModel) -> List[Parameter]:
 
 
 def influence(model: TireModel, data: FitData, name: str) -> float:
-    """Return the largest change of a measured force (N) when ``name`` moves by a step."""
-    spec = {s.name: s for s in model.PARAMETERS}[name]
+    """
+    Return the largest change of a measured force (N) when ``name`` moves by a step.
+
+    Raises ``FitError`` with the model's reasons when it accepts neither step.
+    """
     start = float(model.parameters[name])
     step = PROBE_STEP * max(abs(start), 1.0)
-    for probe in (start + step, start - step):
+    reasons: List[str] = []
+    for side, probe in (('up', start + step), ('down', start - step)):
         try:
             moved = model.with_parameters(**{name: probe})
-        except ValueError:
-            continue  # outside the declared range on this side
+        except ValueError as error:  # outside the declared or the model's own range
+            reasons.append(f'{side}: {error}')
+            continue
         return _largest_change(data, model, moved)
-    raise FitError(f'cannot move {name} by {step:g} within {spec.range_text()}')
+    raise FitError(f'cannot move {name} from {start:g} by {step:g}; ' + '; '.join(reasons))
+
+
+def _at_sentinel(model: TireModel, spec: Parameter) -> bool:
+    """Return whether the parameter ``spec`` of ``model`` holds its sentinel value."""
+    return spec.sentinel is not None and float(model.parameters[spec.name]) == spec.sentinel
+
+
+def _sentinel_text(spec: Parameter) -> str:
+    return (f'{spec.name} = {spec.sentinel:g} is a sentinel, not a value '
+            f'({spec.description}); give it a start value with --set {spec.name}=VALUE '
+            'to fit it')
 
 
 def _largest_change(data: FitData, model: TireModel, moved: TireModel) -> float:
@@ -119,8 +135,10 @@ def choose_free(model: TireModel, data: FitData, free: Optional[Sequence[str]] =
     Return (free parameter names, notes) for fitting ``model`` to ``data``.
 
     ``free=None`` takes every numeric parameter that moves a measured force, less
-    ``fixed``; the ones left out for having no effect are named in the notes. Raises
-    ``FitError`` for unknown or string parameters, or a named free one without effect.
+    ``fixed`` and those at their sentinel; the ones left out for having no effect, for
+    holding their sentinel or for not moving at all are named in the notes. Raises
+    ``FitError`` for unknown or string parameters, or a named free one that has no effect,
+    holds its sentinel or cannot move.
     """
     specs = {spec.name: spec for spec in model.PARAMETERS}
     numeric = [spec.name for spec in numeric_parameters(model)]
@@ -135,12 +153,22 @@ def choose_free(model: TireModel, data: FitData, free: Optional[Sequence[str]] =
     if free is None:
         chosen, idle = [], []
         for name in numeric:
-            if name not in fixed:
+            if name in fixed:
+                continue
+            if _at_sentinel(model, specs[name]):
+                notes.append(f'not fitted, {_sentinel_text(specs[name])}')
+                continue
+            try:
                 (chosen if influence(model, data, name) > 0.0 else idle).append(name)
+            except FitError as error:
+                notes.append(f'not fitted, {error}')
         if idle:
             notes.append(f'not fitted, no effect on the measured forces: {", ".join(idle)}')
     else:
         chosen = [name for name in dict.fromkeys(free) if name not in fixed]
+        for name in chosen:
+            if _at_sentinel(model, specs[name]):
+                raise FitError(f'free parameter {_sentinel_text(specs[name])}')
         idle = [name for name in chosen if influence(model, data, name) == 0.0]
         if idle:
             raise FitError(f'free parameter(s) {", ".join(idle)} of model {model.NAME!r} '
@@ -296,14 +324,16 @@ def fit(model: TireModel, data: FitData, free: Sequence[str],
 
 def _solver_bounds(model: TireModel, free: Sequence[str],
                    bounds: Tuple[np.ndarray, np.ndarray]) -> Tuple[np.ndarray, np.ndarray]:
-    """Return the bounds with open ends of the declared ranges moved just inside."""
+    """Return the bounds with open ends of the declared ranges and sentinels moved inside."""
     specs = {spec.name: spec for spec in model.PARAMETERS}
     lower, upper = (np.array(side, dtype=float) for side in bounds)
     for i, name in enumerate(free):
         spec = specs[name]
-        if lower[i] == spec.minimum and not spec.minimum_inclusive:
+        if (lower[i] == spec.minimum and not spec.minimum_inclusive
+                or lower[i] == spec.sentinel):
             lower[i] = np.nextafter(lower[i], math.inf)
-        if upper[i] == spec.maximum and not spec.maximum_inclusive:
+        if (upper[i] == spec.maximum and not spec.maximum_inclusive
+                or upper[i] == spec.sentinel):
             upper[i] = np.nextafter(upper[i], -math.inf)
     return lower, upper
 

@@ -15,7 +15,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 import math
-from typing import Any, ClassVar, Dict, Mapping, NamedTuple, Tuple, Union
+from typing import Any, ClassVar, Dict, Mapping, NamedTuple, Optional, Tuple, Union
 
 import numpy as np
 
@@ -35,7 +35,9 @@ class Parameter:
 
     Numeric parameters have an allowed interval; ``minimum_inclusive`` and
     ``maximum_inclusive`` say whether its ends are allowed. String parameters
-    (``kind='string'``) may list their ``choices``.
+    (``kind='string'``) may list their ``choices``. ``sentinel`` is a value that does not
+    measure the quantity but selects a behaviour (e.g. 0 = take it from a file): a fit
+    leaves a parameter at its sentinel alone and never steps onto it.
     """
 
     name: str
@@ -48,6 +50,7 @@ class Parameter:
     maximum_inclusive: bool = True
     kind: str = 'float'
     choices: Tuple[str, ...] = ()
+    sentinel: Optional[float] = None
 
     def range_text(self) -> str:
         """Return the allowed values as text, for error messages and descriptions."""

@@ -70,7 +70,7 @@ class MF61(TireModel):
                   '(car_205_60R15.tir, van_185_80R14.tir) or a path', kind='string'),
         Parameter('pressure', 0.0, 'Pa',
                   'Inflation pressure, Pa; 0 uses the INFLPRES of the file. Must lie in '
-                  'its [PRESMIN, PRESMAX]', minimum=0.0, maximum=1.0e8),
+                  'its [PRESMIN, PRESMAX]', minimum=0.0, maximum=1.0e8, sentinel=0.0),
         Parameter('friction_scale', 1.0, '',
                   'Road friction scale: multiplies LMUX and LMUY of the file (peak '
                   'friction), keeps the slip stiffness', minimum=0.0, maximum=3.0,
