@@ -4,6 +4,7 @@ import ast
 from importlib import metadata
 import math
 from pathlib import Path
+import xml.etree.ElementTree as ElementTree
 
 from diagnostic_msgs.msg import DiagnosticStatus
 import pytest
@@ -347,3 +348,16 @@ def test_readme_documents_every_node_parameter():
     for name in ('W/slip', 'W/load', 'W/velocity', 'W/force', '/diagnostics', 'use_sim_time',
                  'W.frame_id', '<model>.<param>'):
         assert f'`{name}`' in section, name
+
+
+def test_package_xml_names_every_package_the_launch_file_imports():
+    # A colcon/rosdep install pulls in only what package.xml names.
+    path = ROOT / 'launch' / 'tire_force_node.launch.py'
+    tree = ast.parse(path.read_text(), filename=str(path))
+    imported = {(n.module if isinstance(n, ast.ImportFrom) else n.names[0].name).split('.')[0]
+                for n in ast.walk(tree) if isinstance(n, (ast.Import, ast.ImportFrom))}
+    imported -= {'os'}  # the standard library
+    depends = {e.text for e in ElementTree.parse(ROOT / 'package.xml').getroot()
+               if e.tag in ('exec_depend', 'depend')}
+    assert imported == {'ament_index_python', 'launch', 'launch_ros'}
+    assert imported <= depends, sorted(imported - depends)
