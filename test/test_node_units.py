@@ -361,3 +361,31 @@ def test_package_xml_names_every_package_the_launch_file_imports():
                if e.tag in ('exec_depend', 'depend')}
     assert imported == {'ament_index_python', 'launch', 'launch_ros'}
     assert imported <= depends, sorted(imported - depends)
+
+
+NODE_MODULES = ('node', 'ros_parameters', 'batch', 'wheel_inputs', 'diagnostics',
+                'config_file', 'share')
+
+
+def test_node_modules_define_nothing_unused():
+    # Every function, method and class of the node's modules is used somewhere else in the
+    # package, the tests or the benchmarks (rclpy calls only the ones it is given).
+    defined = {}
+    for module in NODE_MODULES:
+        tree = ast.parse((ROOT / 'tire_force_node' / f'{module}.py').read_text())
+        for item in ast.walk(tree):
+            if isinstance(item, (ast.FunctionDef, ast.ClassDef)) and not (
+                    item.name.startswith('__') or item.name == 'main'):
+                defined[item.name] = module
+    used = set()
+    for path in [*ROOT.glob('tire_force_node/**/*.py'), *ROOT.glob('test/*.py'),
+                 *ROOT.glob('bench/*.py'), *ROOT.glob('launch/*.py')]:
+        for item in ast.walk(ast.parse(path.read_text())):
+            if isinstance(item, ast.Name):
+                used.add(item.id)
+            elif isinstance(item, ast.Attribute):
+                used.add(item.attr)
+            elif isinstance(item, ast.alias):
+                used.add(item.name)
+    unused = sorted(f'{module}.{name}' for name, module in defined.items() if name not in used)
+    assert not unused

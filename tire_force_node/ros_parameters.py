@@ -20,10 +20,9 @@ from dataclasses import dataclass
 import math
 import re
 import sys
-from typing import Any, Dict, Iterator, List, Mapping, Optional, Sequence, Tuple
+from typing import Any, Dict, Iterator, Mapping, Optional, Sequence, Tuple
 
-from rcl_interfaces.msg import (FloatingPointRange, IntegerRange, ParameterDescriptor,
-                                ParameterType)
+from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor
 
 from tire_force_node.models import model_class, MODEL_CLASSES, MODEL_NAMES
 from tire_force_node.models.base import Parameter, TireModel
@@ -149,21 +148,6 @@ def model_parameter_descriptor(model: str, spec: Parameter) -> ParameterDescript
             from_value=spec.minimum if finite_low else -_FLOAT_MAX,
             to_value=spec.maximum if finite_high else _FLOAT_MAX, step=0.0)]
     return descriptor
-
-
-def ros_type(value: Any) -> int:
-    """Return the ``ParameterType`` constant for a default value."""
-    if isinstance(value, bool):
-        return ParameterType.PARAMETER_BOOL
-    if isinstance(value, int):
-        return ParameterType.PARAMETER_INTEGER
-    if isinstance(value, float):
-        return ParameterType.PARAMETER_DOUBLE
-    if isinstance(value, str):
-        return ParameterType.PARAMETER_STRING
-    if isinstance(value, (list, tuple)) and all(isinstance(v, str) for v in value):
-        return ParameterType.PARAMETER_STRING_ARRAY
-    raise TypeError(f'no ROS parameter type for {value!r}')
 
 
 def check_wheels(wheels: Sequence[str]) -> Tuple[str, ...]:
@@ -319,10 +303,6 @@ class ParameterTable:
             return MODEL_CLASSES[model](**self.model_kwargs(model, values))
         except ValueError as error:
             raise ValueError(f'{model}: {error}') from None
-
-    def model_parameter_names(self) -> List[str]:
-        """Return the ROS names of every model parameter."""
-        return list(self._model_specs)
 
 
 def _check_setting(setting: Setting, value: Any) -> None:
