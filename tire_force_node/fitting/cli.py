@@ -5,15 +5,21 @@ Data: a CSV of kappa, alpha, Fz, u, Fx, Fy (``--csv``), a reference model's swee
 loads and slips (``--reference``), or the inputs and measured forces in bags (``--bag``).
 Prints the report (errors per load band before and after, fitted values with their
 uncertainty) and writes the fitted model as a ROS 2 params file (``--output``) that
-``tire_force_node --ros-args --params-file FILE`` loads as it is. Nothing is written when
-the fit fails.
+``tire_force_node --ros-args --params-file FILE`` loads as it is. The outputs (YAML,
+``--report``, ``--plot``) are written all or none: nothing is written when the fit or any
+one output fails.
 """
 
 from __future__ import annotations
 
 import argparse
+import contextlib
+import os
+from pathlib import Path
+import shutil
 import sys
-from typing import Any, Dict, List, Optional, Sequence, Tuple
+import tempfile
+from typing import Any, Callable, Dict, List, Optional, Sequence, Tuple
 
 from tire_force_node import paper
 from tire_force_node.atomic_write import write_text
@@ -31,6 +37,14 @@ from tire_force_node.param_file import (DEFAULT_NODE_NAME, model_from_params_fil
                                         write_params_file)
 
 PROG = 'tire_force_fit'
+
+#: One output file: what it is (for messages), the path the user gave, and a writer that
+#: writes it to the path it is handed.
+Output = Tuple[str, str, Callable[[Path], None]]
+
+
+class OutputError(OSError):
+    """An output file that cannot be written; the text names the path the user gave."""
 
 
 def _names(text: str) -> List[str]:
@@ -183,16 +197,79 @@ def run(args: argparse.Namespace) -> Tuple[FitResult, str]:
                f'free: {", ".join(result.free)}\n'
                f'RMS residual {result.rms_start:.4g} -> {result.rms:.4g} '
                f'({settings.describe()})')
+    # The params file first: it is renamed last, so it exists only when the others do.
+    outputs: List[Output] = [('params file', args.output, lambda path: write_params_file(
+        path, args.model, result.fitted.parameters, args.node_name, comment=comment))]
     if args.report:
-        write_text(args.report, report)
+        outputs.append(('report', args.report, lambda path: write_text(path, report)))
     if args.plot:
         models = baselines + [(f'{args.model} (start)', result.start),
                               (f'{args.model} (fitted)', result.fitted)]
-        plot_fit(data, models, args.plot, f'{args.model} fitted to the {data.source}')
-    # Last, so that a params file exists only when everything else succeeded.
-    write_params_file(args.output, args.model, result.fitted.parameters, args.node_name,
-                      comment=comment)
+        outputs.append(('plot', args.plot, lambda path: plot_fit(
+            data, models, path, f'{args.model} fitted to the {data.source}')))
+    write_all(outputs)
     return result, report
+
+
+def write_all(outputs: Sequence[Output]) -> None:
+    """
+    Write every output or none of them.
+
+    Each writer writes its file into a staging folder beside its target; only when all
+    have succeeded are the files renamed to their targets, the first output last. On a
+    failure the staging folders and the folders made for the targets are removed, and an
+    ``OutputError`` names the target the user gave.
+    """
+    made = sorted({folder for _, target, _ in outputs for folder in _missing_folders(target)},
+                  key=lambda folder: len(folder.parts), reverse=True)
+    staged: List[Tuple[str, Path, Path]] = []   # (what, staging folder, target)
+    try:
+        for what, target, write in outputs:
+            path = Path(target)
+            try:
+                if path.is_dir():
+                    raise OutputError('it is a folder')
+                path.parent.mkdir(parents=True, exist_ok=True)
+                folder = Path(tempfile.mkdtemp(prefix=f'.{path.name}.', suffix='.tmp',
+                                               dir=path.parent))
+                staged.append((what, folder, path))
+                write(folder / path.name)   # the target's name: writers go by its suffix
+            except OSError as error:
+                raise OutputError(f'cannot write the {what} {target}: '
+                                  f'{_reason(error, path)}') from None
+        for what, folder, path in reversed(staged):
+            try:
+                os.replace(folder / path.name, path)
+            except OSError as error:
+                raise OutputError(f'cannot write the {what} {path}: '
+                                  f'{_reason(error, path)}') from None
+    except BaseException:
+        for _, folder, _ in staged:
+            shutil.rmtree(folder, ignore_errors=True)
+        for folder in made:   # deepest first; one that holds a file stays
+            with contextlib.suppress(OSError):
+                folder.rmdir()
+        raise
+    for _, folder, _ in staged:
+        folder.rmdir()
+
+
+def _missing_folders(target: str) -> List[Path]:
+    """Return the folders above ``target`` that do not exist yet, nearest first."""
+    missing = []
+    for folder in Path(target).parents:
+        if folder.exists():
+            break
+        missing.append(folder)
+    return missing
+
+
+def _reason(error: OSError, target: Path) -> str:
+    """Return why ``error`` happened; name its file only if that is a folder above ``target``."""
+    reason = error.strerror or str(error)
+    if error.filename is not None and Path(error.filename) in target.parents:
+        return f'{reason}: {error.filename}'
+    return reason
 
 
 def main(argv: Optional[Sequence[str]] = None) -> int:
