@@ -6,10 +6,11 @@ test talks to it over localhost DDS and through its parameter services only.
 """
 
 import signal
+import subprocess
 import time
 
-from node_test_utils import (CONFIG, DISCOVERY_S, NS, Probe, spin_until, start_node,
-                             stop_process, WHEELS, wrench_tuple)
+from node_test_utils import (CONFIG, DISCOVERY_S, EXECUTABLE, NS, Probe, spin_until,
+                             start_node, stop_process, WHEELS, wrench_tuple)
 import pytest
 import rclpy
 from rclpy.executors import SingleThreadedExecutor
@@ -180,3 +181,16 @@ def test_invalid_params_file_value(tmp_path):
         stop_process(process)
     assert returncode == 1
     assert 'dugoff.mu0: mu0 must be in (0, 3], got 0.0' in log.read_text()
+
+
+@pytest.mark.parametrize('text', [None, 'a: [\n', '/**:\n  ros__parameters:\n    [x]: 1\n'])
+def test_unusable_params_file_is_one_line_naming_it(tmp_path, text):
+    path = tmp_path / 'params.yaml'
+    if text is not None:  # None: the file does not exist
+        path.write_text(text)
+    process = subprocess.run([str(EXECUTABLE), '--ros-args', '--params-file', str(path)],
+                             capture_output=True, text=True, timeout=DISCOVERY_S)
+    assert process.returncode == 1
+    assert process.stdout == '' and process.stderr.count('\n') == 1, process.stderr
+    assert process.stderr.startswith('tire_force_node: error: ')
+    assert f"'--params-file {path}'" in process.stderr and '.c:' not in process.stderr

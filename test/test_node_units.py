@@ -364,7 +364,7 @@ def test_package_xml_names_every_package_the_launch_file_imports():
 
 
 NODE_MODULES = ('node', 'ros_parameters', 'batch', 'wheel_inputs', 'diagnostics',
-                'config_file', 'share')
+                'config_file', 'share', 'node_arguments')
 
 
 def test_node_modules_define_nothing_unused():

@@ -29,6 +29,7 @@ from __future__ import annotations
 
 from functools import partial
 import signal
+import sys
 import time
 from typing import Any, Dict, List, NamedTuple, Optional, Sequence, Set, Tuple
 
@@ -39,13 +40,14 @@ import rclpy
 from rclpy.clock import Clock, ClockType
 from rclpy.exceptions import ParameterException
 from rclpy.executors import SingleThreadedExecutor
+from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 from rclpy.publisher import Publisher
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 from rclpy.signals import SignalHandlerOptions
 
-from tire_force_node import batch, conversion
+from tire_force_node import batch, conversion, node_arguments
 from tire_force_node.diagnostics import Throttle, wheel_status, WheelCounters
 from tire_force_node.models import TireModel
 from tire_force_node.ros_parameters import (check_wheels, NodeState, ParameterTable,
@@ -382,8 +384,21 @@ def run(node: Node, stop_requested: List[int]) -> None:
 
 
 def main(args: Optional[Sequence[str]] = None) -> int:
-    """Run the node until SIGINT or SIGTERM; return the exit status (1: bad parameters)."""
-    rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
+    """
+    Run the node until SIGINT or SIGTERM; return the exit status.
+
+    1: a parameter value or ROS argument (params file) that cannot be used, 2: an unknown
+    argument (:mod:`tire_force_node.node_arguments`); each said in one line.
+    """
+    argv = list(sys.argv if args is None else args)
+    status = node_arguments.check(argv)
+    if status is not None:
+        return status
+    try:
+        rclpy.init(args=argv, signal_handler_options=SignalHandlerOptions.NO)
+    except _rclpy.RCLError as error:  # the arguments were checked: the environment, say
+        print(f'{NODE_NAME}: error: {node_arguments.ros_error_text(error)}', file=sys.stderr)
+        return 1
     stop_requested: List[int] = []
     previous = {sig: signal.signal(sig, lambda signum, _frame: stop_requested.append(signum))
                 for sig in (signal.SIGINT, signal.SIGTERM)}
