@@ -1,5 +1,7 @@
 """tire_force_fit's command line: all of its outputs or none, and its help text."""
 
+import re
+
 import pytest
 from tire_force_node.fitting import cli
 from tire_force_node.param_file import write_params_file
@@ -65,3 +67,39 @@ def test_a_new_folder_is_removed_when_the_run_fails(tmp_path, capsys):
     assert cli.main(QUICK + args) == 1
     assert str(paths['plot']) in capsys.readouterr().err
     assert [p.name for p in tmp_path.iterdir()] == ['blocker']
+
+
+def help_text(monkeypatch, capsys):
+    """Return ``tire_force_fit --help`` at 100 columns."""
+    monkeypatch.setenv('COLUMNS', '100')
+    with pytest.raises(SystemExit) as info:
+        cli.main(['--help'])
+    assert info.value.code == 0
+    return capsys.readouterr().out
+
+
+def option_help(text):
+    """Return {first option string: its help, unwrapped} of a help text."""
+    blocks = re.split(r'\n  (?=-)', text.split('options:', 1)[1])
+    return {block.split()[0].rstrip(','): ' '.join(block.split()) for block in blocks
+            if block.strip()}
+
+
+def test_help_shows_each_real_default_once(monkeypatch, capsys):
+    text = help_text(monkeypatch, capsys)
+    flat = ' '.join(text.split())
+    for junk in ('default: None', 'default: []', 'default: )', '[4000.0'):
+        assert junk not in flat, junk
+    options = option_help(text)
+    assert set(options) == {action.option_strings[0]
+                            for action in cli.build_parser()._actions}   # every option
+    for option, block in options.items():
+        assert block.count('default:') <= 1, block
+    # The ones with a value show it, written as the user would type it.
+    for option, shown in (('--sweep', '(default: paper)'), ('--points', '(default: 401)'),
+                          ('--loads', '(default: 4000,6000,8000)'),
+                          ('--speed', '(default: 15)'), ('--load-timeout', '(default: 0.1)'),
+                          ('--loss', '(default: linear)'), ('--f-scale', '(default: 1)'),
+                          ('--weighting', '(default: none)'),
+                          ('--node-name', '(default: tire_force_node)')):
+        assert shown in options[option], options[option]

@@ -61,8 +61,7 @@ def _numbers(text: str) -> List[float]:
 def build_parser() -> argparse.ArgumentParser:
     """Return the command-line parser."""
     parser = argparse.ArgumentParser(
-        prog=PROG, description=__doc__.strip().split('\n')[0].split(': ', 1)[1],
-        formatter_class=argparse.ArgumentDefaultsHelpFormatter)
+        prog=PROG, description=__doc__.strip().split('\n')[0].split(': ', 1)[1])
     parser.add_argument('--model', required=True, choices=MODEL_NAMES, help='model to fit')
     source = parser.add_argument_group('data (exactly one)')
     exclusive = source.add_mutually_exclusive_group(required=True)
@@ -83,19 +82,23 @@ def build_parser() -> argparse.ArgumentParser:
                         help='reference sweep: paper = braking slip 0..1 at alpha 0.035 '
                         'rad (Fx) and alpha 0..20 deg at zero slip (Fy); pure = kappa '
                         '-1..1 and alpha -20..20 deg; combined = kappa -1..1 at 9 slip '
-                        'angles')
+                        'angles (default: %(default)s)')
     source.add_argument('--loads', type=_numbers, default=list(paper.LOADS),
-                        help='reference loads, N, comma-separated')
-    source.add_argument('--points', type=int, default=401, help='samples per sweep curve')
-    source.add_argument('--speed', type=float, default=paper.SPEED,
-                        help='reference speed u, m/s; for bags: the speed of a wheel '
-                        'without W/velocity (the node parameter speed)')
-    source.add_argument('--namespace', default='', help='topic namespace of the bags')
+                        metavar='FZ,FZ,...', help='reference loads, N, comma-separated '
+                        f'(default: {",".join(f"{load:g}" for load in paper.LOADS)})')
+    source.add_argument('--points', type=int, default=401, metavar='N',
+                        help='samples per sweep curve (default: %(default)s)')
+    source.add_argument('--speed', type=float, default=paper.SPEED, metavar='U',
+                        help='reference speed u, m/s (default: %(default)g); for bags: the '
+                        'speed of a wheel without W/velocity, as the node parameter speed')
+    source.add_argument('--namespace', default='', metavar='NS',
+                        help='topic namespace of the bags (default: none)')
     source.add_argument('--wheels', type=_names, metavar='A,B,...',
                         help='wheels of the bags to fit (default: every wheel found)')
-    source.add_argument('--load-timeout', type=float, default=0.1,
+    source.add_argument('--load-timeout', type=float, default=0.1, metavar='SECONDS',
                         help='bags: a slip without a load stamped within this many s '
-                        'before it is stale (the node parameter load_timeout)')
+                        'before it is stale, as the node parameter load_timeout '
+                        '(default: %(default)g)')
     params = parser.add_argument_group('parameters')
     params.add_argument('--start', metavar='FILE',
                         help='start values from a params YAML file of the same model '
@@ -107,25 +110,28 @@ def build_parser() -> argparse.ArgumentParser:
                         'moves the measured forces and is not at its sentinel value, such '
                         'as mf61 pressure = 0)')
     params.add_argument('--fix', type=_names, default=[], metavar='A,B,...',
-                        help='parameters to hold at their start values')
+                        help='parameters to hold at their start values (default: none)')
     params.add_argument('--bounds', action='append', default=[], metavar='NAME=LOW:HIGH',
-                        help='bounds of a free parameter (an empty side keeps the '
-                        'default); default: its allowed range, an open end at start '
-                        '-/+ 10 |start|; repeatable')
+                        help='bounds of a free parameter, e.g. mu0=0.5:1.2 or mu0=:1.2; '
+                        'repeatable (default: its allowed range, an open end at start '
+                        '-/+ 10 |start|; an empty side keeps it)')
     solver = parser.add_argument_group('fit')
     solver.add_argument('--loss', choices=LOSSES, default='linear',
-                        help='scipy least_squares loss (linear = ordinary least squares)')
-    solver.add_argument('--f-scale', type=float, default=1.0,
-                        help='robust loss margin, in residual units (N, or F/Fz)')
+                        help='scipy least_squares loss (linear = ordinary least squares) '
+                        '(default: %(default)s)')
+    solver.add_argument('--f-scale', type=float, default=1.0, metavar='F',
+                        help='robust loss margin, in residual units (N, or F/Fz) '
+                        '(default: %(default)g)')
     solver.add_argument('--weighting', choices=WEIGHTINGS, default='none',
-                        help='none: residuals in N; load: residuals divided by Fz')
-    solver.add_argument('--max-evaluations', type=int, default=None,
+                        help='none: residuals in N; load: residuals divided by Fz '
+                        '(default: %(default)s)')
+    solver.add_argument('--max-evaluations', type=int, default=None, metavar='N',
                         help='most model evaluations (default: 100 per free parameter)')
     output = parser.add_argument_group('output')
     output.add_argument('--output', '-o', required=True, metavar='FILE.yaml',
                         help='params YAML to write (for tire_force_node --params-file)')
-    output.add_argument('--node-name', default=DEFAULT_NODE_NAME,
-                        help='node name key of the params YAML')
+    output.add_argument('--node-name', default=DEFAULT_NODE_NAME, metavar='NAME',
+                        help='node name key of the params YAML (default: %(default)s)')
     output.add_argument('--load-bands', type=_numbers, metavar='EDGES',
                         help='load band edges, N (default: one band per load when there '
                         'are few, else quartiles)')
