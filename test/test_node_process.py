@@ -194,3 +194,37 @@ def test_unusable_params_file_is_one_line_naming_it(tmp_path, text):
     assert process.stdout == '' and process.stderr.count('\n') == 1, process.stderr
     assert process.stderr.startswith('tire_force_node: error: ')
     assert f"'--params-file {path}'" in process.stderr and '.c:' not in process.stderr
+
+
+def test_help_prints_the_interface_and_exits_0():
+    process = subprocess.run([str(EXECUTABLE), '--help'], capture_output=True, text=True,
+                             timeout=DISCOVERY_S)
+    assert process.returncode == 0 and process.stderr == ''
+    assert process.stdout.startswith('usage: tire_force_node')
+    assert 'W/slip' in process.stdout and 'README.md' in process.stdout
+
+
+def test_unknown_argument_is_one_line_and_exit_2():
+    process = subprocess.run([str(EXECUTABLE), '--bogus', '--ros-args', '-p', 'speed:=20.0'],
+                             capture_output=True, text=True, timeout=DISCOVERY_S)
+    assert process.returncode == 2 and process.stdout == ''
+    assert process.stderr.count('\n') == 1 and '--bogus' in process.stderr, process.stderr
+
+
+def test_overrides_that_match_no_parameter_are_warned_about(tmp_path):
+    params = tmp_path / 'params.yaml'
+    params.write_text('/**:\n  ros__parameters:\n    speeed: 20.0\n    dugoff:\n'
+                      '      mu0: 0.9\n/other_node:\n  ros__parameters:\n    foo: 1\n')
+    log = tmp_path / 'node.log'
+    process = start_node(log, '--params-file', str(params), '-p', 'dugoff.mu00:=1.0')
+    try:
+        deadline = time.monotonic() + DISCOVERY_S
+        while 'model magic_formula' not in log.read_text() and time.monotonic() < deadline:
+            time.sleep(0.05)
+        assert stop_process(process) == 0
+    finally:
+        stop_process(process)
+    warnings = [line for line in log.read_text().splitlines() if line.startswith('[WARN]')]
+    assert len(warnings) == 2, warnings
+    assert "'dugoff.mu00' matches no parameter" in warnings[0]
+    assert "'speeed' matches no parameter" in warnings[1]

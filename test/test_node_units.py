@@ -2,13 +2,14 @@
 
 import ast
 from importlib import metadata
+import io
 import math
 from pathlib import Path
 import xml.etree.ElementTree as ElementTree
 
 from diagnostic_msgs.msg import DiagnosticStatus
 import pytest
-from tire_force_node import config_file, share
+from tire_force_node import config_file, node_arguments, share
 from tire_force_node.diagnostics import Throttle, wheel_level, wheel_status, WheelCounters
 from tire_force_node.models import make_model, MODEL_CLASSES, MODEL_NAMES
 from tire_force_node.ros_parameters import (check_wheels, DEFAULT_WHEELS, frame_id_name,
@@ -389,3 +390,43 @@ def test_node_modules_define_nothing_unused():
                 used.add(item.name)
     unused = sorted(f'{module}.{name}' for name, module in defined.items() if name not in used)
     assert not unused
+
+
+# Command line ---------------------------------------------------------------------------
+
+def _check(*argv):
+    out, err = io.StringIO(), io.StringIO()
+    return node_arguments.check(['tire_force_node', *argv], out, err), out.getvalue(), \
+        err.getvalue()
+
+
+def test_help_summarizes_the_interface():
+    for argv in (['--help'], ['-h'], ['--ros-args', '-p', 'model:=dugoff', '--', '-h']):
+        status, out, err = _check(*argv)
+        assert status == 0 and err == '' and out.startswith('usage: tire_force_node')
+    for name in ('W/slip', 'W/load', 'W/velocity', 'W/force', '/diagnostics', 'W.frame_id',
+                 '<model>.<param>', 'README.md', 'speed = 15.0 (m/s)',
+                 'input_depth = 5 (messages, read-only)', 'publish_all_models = false'):
+        assert name in out, name
+    assert all(f'  {setting.name} = ' in out for setting in NODE_SETTINGS)
+
+
+@pytest.mark.parametrize('argv, status, needle', [
+    (['--bogus'], 2, 'unrecognized argument(s): --bogus'),
+    (['run', '--ros-args', '-p', 'speed:=2.0'], 2, 'unrecognized argument(s): run'),
+    (['--he'], 2, '--he'),  # no abbreviations
+    (['--ros-args', '--bogus'], 2, "unknown ROS argument(s) ['--bogus']"),
+    (['--ros-args', '-p', 'speed'], 1, "'-p speed'"),
+    (['--ros-args', '--params-file', '/nonexistent/x.yaml'], 1,
+     "Couldn't parse params file: '--params-file /nonexistent/x.yaml'"),
+])
+def test_bad_command_lines_are_one_line(argv, status, needle):
+    code, out, err = _check(*argv)
+    assert code == status and out == ''
+    assert err.startswith('tire_force_node: error: ') and err.count('\n') == 1
+    assert needle in err and '.c:' not in err
+
+
+def test_good_command_lines_run_the_node():
+    assert _check() == (None, '', '')
+    assert _check('--ros-args', '-p', 'speed:=2.0', '-r', '__ns:=/car')[0] is None

@@ -128,6 +128,7 @@ class TireForceNode(Node):
         values = {name: self.get_parameter(name).value for name in self._table.defaults()}
         self._state = self._table.build(values)
         self._declaring = False
+        self._warn_unmatched_overrides()
 
         self._clock = self.get_clock()
         input_qos = qos_profile(values['input_reliability'], values['input_depth'])
@@ -163,6 +164,17 @@ class TireForceNode(Node):
         return self._state
 
     # Parameters -------------------------------------------------------------------------
+
+    def _warn_unmatched_overrides(self) -> None:
+        """Log each start value (``-p``, params file) that no declared parameter took."""
+        # rclpy holds the overrides addressed to this node (its name or /**) and ignores
+        # those no declaration asks for, so a misspelt name would silently run on defaults.
+        # Warn rather than fail: a /** section may hold parameters of other nodes too.
+        for name in sorted(self._parameter_overrides):
+            if not self.has_parameter(name):
+                self.get_logger().warning(
+                    f'parameter override {name!r} matches no parameter of this node: '
+                    'ignored (see tire_force_node --help)')
 
     def _validate_parameters(self, parameters: List[Parameter]) -> SetParametersResult:
         """On-set callback: check a set as a whole and prepare its new state."""

@@ -44,12 +44,14 @@ class Setting:
     One of the node's own parameters (not a model parameter).
 
     The ROS type follows the Python type of ``default`` (bool, int, float, str, list of str).
-    ``minimum``/``maximum`` bound numbers (inclusive), ``choices`` bound strings.
+    ``minimum``/``maximum`` bound numbers (inclusive), ``choices`` bound strings; ``unit``
+    is the short unit of a number for ``--help`` (the description names it too).
     """
 
     name: str
     default: Any
     description: str
+    unit: str = ''
     read_only: bool = False
     minimum: Optional[float] = None
     maximum: Optional[float] = None
@@ -66,23 +68,25 @@ NODE_SETTINGS: Tuple[Setting, ...] = (
             'Also publish W/force/<model> for every model, for side-by-side comparison'),
     Setting('speed', 15.0,
             'Wheel-plane speed u in m/s used for a wheel until its W/velocity topic sends one',
-            minimum=0.0),
+            unit='m/s', minimum=0.0),
     Setting('load_timeout', 0.1,
             "Longest time in s between a slip message and its wheel's latest load (by header "
             'stamps; by arrival time when a stamp is zero); older loads make the slip stale',
-            minimum=0.0),
+            unit='s', minimum=0.0),
     Setting('input_reliability', 'best_effort',
             'QoS reliability of the input subscriptions (read-only). best_effort with '
             'input_depth 5 is the sensor-data profile and matches reliable and best-effort '
             'publishers',
             read_only=True, choices=('best_effort', 'reliable')),
     Setting('input_depth', 5, 'QoS history depth (keep last) of each input subscription, '
-            'messages (read-only)', read_only=True, minimum=1, maximum=100000),
+            'messages (read-only)', unit='messages', read_only=True, minimum=1,
+            maximum=100000),
     Setting('output_reliability', 'reliable',
             'QoS reliability of the W/force publishers (read-only)', read_only=True,
             choices=('reliable', 'best_effort')),
     Setting('output_depth', 10, 'QoS history depth (keep last) of each output publisher, '
-            'messages (read-only)', read_only=True, minimum=1, maximum=100000),
+            'messages (read-only)', unit='messages', read_only=True, minimum=1,
+            maximum=100000),
 )
 SETTINGS: Dict[str, Setting] = {s.name: s for s in NODE_SETTINGS}
 
