@@ -5,7 +5,7 @@ import subprocess
 import sys
 
 from tire_force_node import conversion
-from tire_force_node.bag import make_bag, scenarios, topics
+from tire_force_node.bag import decode, make_bag, scenarios, topics
 from tire_force_node.bag.store import BagWriter, MESSAGES, serialize
 
 NS = conversion.NS_PER_S
@@ -64,3 +64,8 @@ def run_tool(name, *args, timeout=300):
     """Run console script ``name`` with ``args``; return the CompletedProcess (text)."""
     return subprocess.run([str(BIN / name), *map(str, args)], capture_output=True,
                           text=True, timeout=timeout)
+
+
+def read_topic(bag, topic, kind, fast=True):
+    """Read one topic of an open ``BagReader`` as ``kind`` (a ``decode.KINDS`` entry)."""
+    return decode.read_topics(bag, {topic: kind}, fast)[topic]

@@ -2,8 +2,8 @@
 
 import math
 
-from bag_test_utils import (load, make_drive_bag, NS, slip, speed, T0, wheel_messages,
-                            write_messages)
+from bag_test_utils import (load, make_drive_bag, NS, read_topic, slip, speed, T0,
+                            wheel_messages, write_messages)
 import numpy as np
 import pytest
 from tire_force_node import conversion
@@ -179,7 +179,7 @@ def test_unsorted_stamps_are_sorted(tmp_path):
     path = write_messages(tmp_path / 'unsorted', 'sqlite3', messages)
     with BagReader(path) as bag:
         for fast in (True, False):
-            data = decode.read_topic(bag, '/w/slip', SLIP, fast)
+            data = read_topic(bag, '/w/slip', SLIP, fast)
             assert np.array_equal(data.stamp, sorted(stamps))
             assert np.allclose(data.values['slip_ratio'], [0.1, 0.2, 0.0])
 
@@ -242,7 +242,7 @@ def test_missing_and_wrong_topics_are_named(tmp_path):
         with pytest.raises(BagError, match='topic /front_left/load: has message type '
                            'geometry_msgs/msg/WrenchStamped, expected '
                            'geometry_msgs/msg/Vector3Stamped'):
-            decode.read_topic(bag, '/front_left/load', SLIP)
+            read_topic(bag, '/front_left/load', SLIP)
 
 
 def _damage(bag, how):

@@ -2,7 +2,7 @@
 
 from pathlib import Path
 
-from bag_test_utils import run_tool
+from bag_test_utils import read_topic, run_tool
 import numpy as np
 import pytest
 from tire_force_node.bag import compare, decode, make_bag, scenarios, topics
@@ -29,7 +29,7 @@ def test_paper_bag_in_mcap_with_namespace_and_measured_topic(tmp_path):
         assert sorted(bag.topics) == sorted(topics.expected_topics(
             '/rig', ['left', 'right'], ['slip', 'load', 'measured_force']))
         assert bag.storage_readers()[0] == 'mcap'
-        loads = decode.read_topic(bag, '/rig/left/load', decode.KINDS['load'])
+        loads = read_topic(bag, '/rig/left/load', decode.KINDS['load'])
     assert sorted(set(loads.values['normal_load'])) == [4000.0, 6000.0, 8000.0]
 
 
@@ -106,6 +106,5 @@ def test_drive_bag_reads_back_like_the_scenario(tmp_path):
     expected = scenarios.drive(topics.DEFAULT_WHEELS, 25.0, 2.0, seed=9)
     with BagReader(Path(tmp_path / 'bag')) as bag:
         for series in expected:
-            data = decode.read_topic(bag, f'/{series.wheel}/velocity',
-                                     decode.KINDS['velocity'])
+            data = read_topic(bag, f'/{series.wheel}/velocity', decode.KINDS['velocity'])
             assert np.array_equal(data.values['speed'], series.speed)

@@ -294,11 +294,6 @@ def _read_fallback(bag: BagReader, wanted: Mapping[str, Kind],
     return results
 
 
-def read_topic(bag: BagReader, topic: str, kind: Kind, fast: bool = True) -> TopicData:
-    """Read one topic as ``kind`` (see ``read_topics``)."""
-    return read_topics(bag, {topic: kind}, fast)[topic]
-
-
 def _sorted(data: TopicData) -> TopicData:
     """Put ``data`` in header-stamp order (stable: equal stamps keep bag order)."""
     stamp = data.stamp
