@@ -16,12 +16,16 @@
     model: magic_formula
     # Also publish W/force/<model> for every model, for side-by-side comparison
     publish_all_models: false
-    # Wheel-plane speed u in m/s used for a wheel until its W/velocity topic sends one; allowed:
-    #   [0, inf]
+    # Wheel-plane speed u in m/s used for a slip message when its wheel has no W/velocity within
+    #   velocity_timeout of it (none yet, or only older ones); allowed: [0, inf]
     speed: 15.0
     # Longest time in s between a slip message and its wheel's latest load (by header stamps; by
     #   arrival time when a stamp is zero); older loads make the slip stale; allowed: [0, inf]
     load_timeout: 0.1
+    # Longest time in s between a slip message and its wheel's latest W/velocity (by header stamps;
+    #   by arrival time when a stamp is zero); with an older one the parameter speed is used and
+    #   the slip counts as stale_velocity; allowed: [0, inf]
+    velocity_timeout: 0.5
     # QoS reliability of the input subscriptions (read-only). best_effort with input_depth 5 is the
     #   sensor-data profile and matches reliable and best-effort publishers; allowed: one of
     #   best_effort, reliable

@@ -131,25 +131,58 @@ def test_a_burst_of_every_wheel_gets_one_output_each(running):
                for w in WHEELS)
 
 
-def test_velocity_topic_replaces_the_speed_parameter(running):
-    _, probe = running
+def send_at(probe, wheel, stamp, kappa, alpha, fz):
+    """Send one load + slip pair to ``wheel`` at ``stamp``; return the output."""
+    topic = f'{wheel}/force'
+    count = len(probe.forces[topic])
+    probe.send(wheel, stamp, kappa, alpha, fz)
+    outputs = probe.wait_outputs(topic, count + 1)
+    assert len(outputs) == count + 1, f'no output on {topic}'
+    return outputs[-1]
+
+
+def speed_source(probe, wheel):
+    """Return the speed_source value of ``wheel`` in the next diagnostics."""
+    probe.diagnostics.clear()
+    assert spin_until(probe.executor, lambda: probe.diagnostics, 5.0)
+    (status,) = [s for s in probe.diagnostics[0].status if s.hardware_id == wheel]
+    return status, {kv.key: kv.value for kv in status.values}['speed_source']
+
+
+def test_velocity_topic_replaces_the_speed_parameter_while_fresh(running):
+    node, probe = running
     assert probe.set_parameters(model='dugoff', speed=10.0)[1].successful
     dugoff = make_model('dugoff')
-    # Dugoff's friction falls with sliding speed, so the speed shows in the force.
-    _, before = send_and_wait(probe, 'rear_left', -0.2, 0.05, 4000.0)
-    assert wrench_tuple(before)[0] == pytest.approx(
-        expected(dugoff, -0.2, 0.05, 4000.0, speed=10.0)[0], rel=1e-12)
-    probe.velocity['rear_left'].publish(velocity_msg(next_stamp(), 30.0))
+
+    def fx(msg, speed):
+        # Dugoff's friction falls with sliding speed, so the speed shows in the force.
+        expected_fx = expected(dugoff, -0.2, 0.05, 4000.0, speed=speed)[0]
+        return wrench_tuple(msg)[0] == pytest.approx(expected_fx, rel=1e-12)
+    start = next_stamp()
+    assert fx(send_at(probe, 'rear_left', start, -0.2, 0.05, 4000.0), 10.0)
+    assert speed_source(probe, 'rear_left')[1] == 'parameter speed'
+    stamp = next_stamp()
+    probe.velocity['rear_left'].publish(velocity_msg(stamp, 30.0))
     spin_for(probe.executor, 0.2)
-    _, after = send_and_wait(probe, 'rear_left', -0.2, 0.05, 4000.0)
-    assert wrench_tuple(after)[:2] == pytest.approx(
-        expected(dugoff, -0.2, 0.05, 4000.0, speed=30.0)[:2], rel=1e-12)
-    assert abs(after.wrench.force.x) < abs(before.wrench.force.x)
-    _, other = send_and_wait(probe, 'rear_right', -0.2, 0.05, 4000.0)  # still 10 m/s
-    assert wrench_tuple(other)[0] == pytest.approx(wrench_tuple(before)[0], rel=1e-12)
-    # Leave rear_left at the default speed for the other tests of this module.
-    probe.velocity['rear_left'].publish(velocity_msg(next_stamp(), 15.0))
+    # 0.4 s after the velocity by stamps: within velocity_timeout 0.5 s.
+    assert fx(send_at(probe, 'rear_left', stamp + 400_000_000, -0.2, 0.05, 4000.0), 30.0)
+    assert speed_source(probe, 'rear_left')[1] == 'rear_left/velocity'
+    assert fx(send_at(probe, 'rear_right', stamp + 400_000_000, -0.2, 0.05, 4000.0), 10.0)
+    # 0.6 s after it: stale, the parameter speed again, counted and reported.
+    before = node.counters('rear_left')
+    assert fx(send_at(probe, 'rear_left', stamp + 600_000_000, -0.2, 0.05, 4000.0), 10.0)
+    assert node.counters('rear_left').stale_velocity == before.stale_velocity + 1
+    status, source = speed_source(probe, 'rear_left')
+    assert source == 'parameter speed (rear_left/velocity stale)'
+    assert status.level == DiagnosticStatus.WARN and 'stale velocity' in status.message
+    # A zero speed is used like any other (it used to stick forever: now it goes stale too).
+    probe.velocity['rear_left'].publish(velocity_msg(stamp + 700_000_000, 0.0))
     spin_for(probe.executor, 0.2)
+    assert fx(send_at(probe, 'rear_left', stamp + 700_000_000, -0.2, 0.05, 4000.0), 0.0)
+    assert fx(send_at(probe, 'rear_left', stamp + 1_300_000_000, -0.2, 0.05, 4000.0), 10.0)
+    # A longer velocity_timeout takes effect from the next message.
+    assert probe.set_parameters(velocity_timeout=1.0)[0].successful
+    assert fx(send_at(probe, 'rear_left', stamp + 1_400_000_000, -0.2, 0.05, 4000.0), 0.0)
 
 
 def test_frame_id_parameter_and_stamp_rule(running):

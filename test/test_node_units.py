@@ -189,6 +189,26 @@ def test_speed_defaults_until_received():
     assert inputs.speed_or(15.0) == -20.0
 
 
+def test_fresh_speed_by_stamps_and_by_arrival():
+    inputs = WheelInputs()
+    timeout = NS // 2  # 0.5 s
+    assert inputs.fresh_speed(10 * NS, 0, timeout) is None  # no speed yet
+    inputs.set_speed(10 * NS - timeout, 999 * NS, 0.0)  # exactly 0.5 s before: fresh
+    assert inputs.fresh_speed(10 * NS, 0, timeout) == 0.0  # a speed of 0 is a speed
+    assert inputs.fresh_speed(10 * NS + 1, 0, timeout) is None  # 1 ns more: stale
+    assert inputs.fresh_speed(10 * NS - 2 * timeout, 0, timeout) == 0.0  # slip before it
+    inputs.set_speed(0, 5 * NS, 12.0)  # unstamped, arrived at 5 s
+    assert inputs.fresh_speed(10 * NS, 5 * NS + 400_000_000, timeout) == 12.0
+    assert inputs.fresh_speed(10 * NS, 5 * NS + 600_000_000, timeout) is None
+
+
+def test_velocity_timeout_parameter(table, state):
+    assert state.velocity_timeout_ns == 500_000_000  # 0.5 s
+    assert table.update(state, {'velocity_timeout': 2.5}).velocity_timeout_ns == 2_500_000_000
+    with pytest.raises(ValueError, match='velocity_timeout'):
+        table.update(state, {'velocity_timeout': -0.1})
+
+
 # Diagnostics ----------------------------------------------------------------------------
 
 def test_levels():
@@ -204,6 +224,8 @@ def test_levels():
     level, text = wheel_level(bad, running)
     assert level == DiagnosticStatus.WARN
     assert text == '3 stale, 1 rejected slip; last: x'
+    old_speed = WheelCounters(slip=200, load=200, stale_velocity=2, last_problem='y')
+    assert wheel_level(old_speed, running) == (DiagnosticStatus.WARN, '2 stale velocity; last: y')
     # Old problems do not keep a wheel in WARN.
     assert wheel_level(WheelCounters(slip=300, load=300, stale=3, rejected_slip=1),
                        bad)[0] == DiagnosticStatus.OK
@@ -212,7 +234,7 @@ def test_levels():
 def test_status_values():
     before = WheelCounters(slip=10, load=10)
     now = WheelCounters(slip=210, load=110, velocity=0, outputs=205, stale=5,
-                        rejected_load=2, model_errors=1, airborne=4)
+                        stale_velocity=6, rejected_load=2, model_errors=1, airborne=4)
     status = wheel_status('tire_force_node: fl', 'fl', 'fl_frame', 'dugoff', 'parameter speed',
                           now, before, 2.0)
     values = {kv.key: kv.value for kv in status.values}
@@ -223,6 +245,7 @@ def test_status_values():
     assert (values['model'], values['frame_id'], values['outputs']) == ('dugoff', 'fl_frame',
                                                                         '205')
     assert values['airborne'] == '4' and values['stale'] == '5'
+    assert values['stale_velocity'] == '6' and values['speed_source'] == 'parameter speed'
 
 
 def test_throttle():

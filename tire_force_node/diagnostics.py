@@ -4,7 +4,8 @@ Per-wheel counters of the node and their ``diagnostic_msgs/DiagnosticStatus`` re
 Level of a wheel's status, judged over the last report period:
 
 * ERROR when no slip or no load message arrived in the period (no output is possible);
-* WARN when messages were stale, rejected, clamped or failed in the model;
+* WARN when messages were stale, rejected, clamped or failed in the model, or were
+  answered with the ``speed`` parameter because the wheel's ``W/velocity`` was stale;
 * OK otherwise.
 
 The values carry the input rates (Hz, over the period), the active model and the totals
@@ -19,8 +20,8 @@ from typing import Dict, List, Tuple
 from diagnostic_msgs.msg import DiagnosticStatus, KeyValue
 
 #: Counters whose growth in a period makes a wheel's status WARN.
-PROBLEM_COUNTERS = ('stale', 'rejected_slip', 'rejected_load', 'rejected_velocity',
-                    'model_errors', 'clamped')
+PROBLEM_COUNTERS = ('stale', 'stale_velocity', 'rejected_slip', 'rejected_load',
+                    'rejected_velocity', 'model_errors', 'clamped')
 
 
 @dataclass
@@ -32,6 +33,7 @@ class WheelCounters:
     velocity: int = 0
     outputs: int = 0
     stale: int = 0
+    stale_velocity: int = 0
     rejected_slip: int = 0
     rejected_load: int = 0
     rejected_velocity: int = 0
@@ -73,7 +75,7 @@ def wheel_status(name: str, wheel: str, frame_id: str, model: str, speed_source:
     Return the status of one wheel for the period of ``period_s`` seconds.
 
     :param name: status name, ``<node>: <wheel>``.
-    :param speed_source: where the wheel's speed comes from (topic or parameter).
+    :param speed_source: where the speed of the wheel's latest answered slip came from.
     :param now: counters now; ``before``: at the previous report.
     """
     level, message = wheel_level(now, before)
@@ -88,7 +90,8 @@ def wheel_status(name: str, wheel: str, frame_id: str, model: str, speed_source:
         ('velocity_rate_hz', rate('velocity')),
         ('slip_messages', str(now.slip)), ('load_messages', str(now.load)),
         ('velocity_messages', str(now.velocity)), ('outputs', str(now.outputs)),
-        ('stale', str(now.stale)), ('rejected', str(now.rejected)),
+        ('stale', str(now.stale)), ('stale_velocity', str(now.stale_velocity)),
+        ('rejected', str(now.rejected)),
         ('rejected_slip', str(now.rejected_slip)), ('rejected_load', str(now.rejected_load)),
         ('rejected_velocity', str(now.rejected_velocity)),
         ('model_errors', str(now.model_errors)), ('clamped', str(now.clamped)),

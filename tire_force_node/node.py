@@ -7,7 +7,8 @@ For each wheel W of the parameter ``wheels``, relative to the node's namespace:
   z = camber (rad);
 * in ``W/load`` (``geometry_msgs/WrenchStamped``): wrench.force.z = normal load Fz (N);
 * in ``W/velocity`` (``geometry_msgs/TwistStamped``, optional): twist.linear.x = wheel-plane
-  speed (m/s); the parameter ``speed`` until one arrives;
+  speed (m/s); the parameter ``speed`` for a slip with no velocity within
+  ``velocity_timeout`` of it;
 * out ``W/force`` (``geometry_msgs/WrenchStamped``): one message per accepted slip message
   with a fresh load, stamped with the slip's stamp, frame ``W.frame_id``, force (Fx, Fy, Fz)
   in N and torque (0, 0, Mz) in N*m; with ``publish_all_models`` also ``W/force/<model>``.
@@ -62,6 +63,8 @@ BATCH_WAIT_S = 0.001
 LOG_THROTTLE_S = 5.0
 #: spin_once timeout, s: how long a stop signal may wait for the loop to notice it.
 SPIN_TIMEOUT_S = 0.1
+#: Diagnostics ``speed_source`` of a wheel that has had no fresh ``W/velocity``.
+PARAMETER_SPEED = 'parameter speed'
 _RELIABILITY = {'reliable': ReliabilityPolicy.RELIABLE,
                 'best_effort': ReliabilityPolicy.BEST_EFFORT}
 
@@ -84,6 +87,10 @@ class Wheel:
         self.reported = WheelCounters()
         self.force: Optional[Publisher] = None
         self.per_model: Dict[str, Publisher] = {}
+        # Where the speed of the latest answered slip came from, for diagnostics.
+        self.velocity_topic = f'{name}/velocity'
+        self.velocity_stale = f'parameter speed ({name}/velocity stale)'
+        self.speed_source = PARAMETER_SPEED
         # Filled and published for every output of this wheel (publish copies it).
         self.output = WrenchStamped()
 
@@ -262,8 +269,8 @@ class TireForceNode(Node):
             self._problem(wheel, 'rejected_slip', f'{wheel.name}/slip rejected: {error}')
             return
         state = self._state
-        normal_load = wheel.inputs.fresh_load(slip.stamp_ns, self._clock.now().nanoseconds,
-                                              state.load_timeout_ns)
+        arrival_ns = self._clock.now().nanoseconds
+        normal_load = wheel.inputs.fresh_load(slip.stamp_ns, arrival_ns, state.load_timeout_ns)
         if normal_load is None:
             self._problem(wheel, 'stale', f'{wheel.name}/slip at {_stamp_text(slip.stamp_ns)} '
                           f'has no {wheel.name}/load within load_timeout '
@@ -271,12 +278,22 @@ class TireForceNode(Node):
             return
         if normal_load <= 0.0:
             counters.airborne += 1
+        speed = wheel.inputs.fresh_speed(slip.stamp_ns, arrival_ns, state.velocity_timeout_ns)
+        if speed is not None:
+            wheel.speed_source = wheel.velocity_topic
+        else:
+            speed = state.speed
+            if wheel.inputs.speed is not None:
+                wheel.speed_source = wheel.velocity_stale
+                self._problem(wheel, 'stale_velocity', f'{wheel.name}/slip at '
+                              f'{_stamp_text(slip.stamp_ns)} has no {wheel.name}/velocity '
+                              f'within velocity_timeout {state.values["velocity_timeout"]:g} '
+                              f's: parameter speed {speed:g} m/s used')
         if wheel.name in self._queued_wheels:
             self._flush()  # a wheel's second slip: answer the first one now
         # The state is taken now: a parameter set after this message does not apply to it.
         self._queue.append(QueuedSlip(wheel, state, slip.stamp_ns, batch.Sample(
-            slip.slip_ratio, slip.slip_angle, normal_load, wheel.inputs.speed_or(state.speed),
-            slip.camber)))
+            slip.slip_ratio, slip.slip_angle, normal_load, speed, slip.camber)))
         self._queued_wheels.add(wheel.name)
         if len(self._queued_wheels) == len(self._wheels):
             self._flush()  # every wheel's slip of this cycle is here
@@ -359,11 +376,9 @@ class TireForceNode(Node):
         array = DiagnosticArray()
         array.header.stamp = now.to_msg()
         for wheel in self._wheels:
-            speed_source = (f'{wheel.name}/velocity' if wheel.inputs.speed is not None
-                            else 'parameter speed')
             array.status.append(wheel_status(
                 f'{node_name}: {wheel.name}', wheel.name, state.frame_id(wheel.name),
-                state.active, speed_source, wheel.counters, wheel.reported, period_s))
+                state.active, wheel.speed_source, wheel.counters, wheel.reported, period_s))
             wheel.reported = wheel.counters.snapshot()
         self._diagnostics.publish(array)
 

@@ -44,7 +44,8 @@ Topics, for each wheel W of the parameter wheels, relative to the node's namespa
                    angle (rad), vector.z = camber (rad)
   in  W/load       geometry_msgs/WrenchStamped: wrench.force.z = normal load Fz (N)
   in  W/velocity   geometry_msgs/TwistStamped, optional: twist.linear.x = wheel-plane
-                   speed (m/s); the parameter speed until one arrives
+                   speed (m/s); the parameter speed when none is within
+                   velocity_timeout of the slip
   out W/force      geometry_msgs/WrenchStamped, one per slip with a fresh load: force
                    (Fx, Fy, Fz) in N, torque (0, 0, Mz) in N*m, the slip's stamp
   out W/force/<model>  the same for every model, with publish_all_models

@@ -67,11 +67,17 @@ NODE_SETTINGS: Tuple[Setting, ...] = (
     Setting('publish_all_models', False,
             'Also publish W/force/<model> for every model, for side-by-side comparison'),
     Setting('speed', 15.0,
-            'Wheel-plane speed u in m/s used for a wheel until its W/velocity topic sends one',
+            'Wheel-plane speed u in m/s used for a slip message when its wheel has no '
+            'W/velocity within velocity_timeout of it (none yet, or only older ones)',
             unit='m/s', minimum=0.0),
     Setting('load_timeout', 0.1,
             "Longest time in s between a slip message and its wheel's latest load (by header "
             'stamps; by arrival time when a stamp is zero); older loads make the slip stale',
+            unit='s', minimum=0.0),
+    Setting('velocity_timeout', 0.5,
+            "Longest time in s between a slip message and its wheel's latest W/velocity (by "
+            'header stamps; by arrival time when a stamp is zero); with an older one the '
+            'parameter speed is used and the slip counts as stale_velocity',
             unit='s', minimum=0.0),
     Setting('input_reliability', 'best_effort',
             'QoS reliability of the input subscriptions (read-only). best_effort with '
@@ -203,6 +209,11 @@ class NodeState:
     def load_timeout_ns(self) -> int:
         """Return the load timeout in integer nanoseconds."""
         return int(round(self.values['load_timeout'] * NS_PER_S))
+
+    @property
+    def velocity_timeout_ns(self) -> int:
+        """Return the velocity timeout in integer nanoseconds."""
+        return int(round(self.values['velocity_timeout'] * NS_PER_S))
 
     @property
     def publish_all_models(self) -> bool:

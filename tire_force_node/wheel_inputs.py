@@ -1,12 +1,14 @@
 """
-Latest load and speed of one wheel, and the rule that decides whether a load is fresh.
+Latest load and speed of one wheel, and the rule that decides whether they are fresh.
 
 Pure Python (no ROS), so the stale rule is tested on its own. Times are integer
 nanoseconds: header stamps as sent, arrival times on the node's clock.
 
 Stale rule: a slip sample is answered with the wheel's latest load only when the two are
 at most ``timeout_ns`` apart, measured between the header stamps, or between the arrival
-times when either stamp is zero (an unstamped message). With no load yet it is stale.
+times when either stamp is zero (an unstamped message). With no load yet it is stale. The
+latest speed is used by the same rule with its own timeout; a stale or missing speed makes
+the node fall back to its ``speed`` parameter (the slip is still answered).
 """
 
 from __future__ import annotations
@@ -55,6 +57,18 @@ class WheelInputs:
             return None
         return load.value
 
+    def fresh_speed(self, slip_stamp_ns: int, slip_arrival_ns: int,
+                    timeout_ns: int) -> Optional[float]:
+        """Return the latest speed (m/s) if it is fresh for this slip sample, else ``None``."""
+        speed = self.speed
+        if speed is None or age_ns(slip_stamp_ns, slip_arrival_ns, speed) > timeout_ns:
+            return None
+        return speed.value
+
     def speed_or(self, default: float) -> float:
-        """Return the latest received speed, or ``default`` (m/s) until one arrived."""
+        """
+        Return the latest received speed, or ``default`` (m/s) until one arrived.
+
+        No timeout: the pairing of recorded bags (``tire_force_node.bag.samples``) by stamp.
+        """
         return default if self.speed is None else self.speed.value
