@@ -3,9 +3,11 @@
 import numpy as np
 import pytest
 
-from tire_force_node.models import make_model, MODEL_CLASSES, MODEL_NAMES, TireModel
+from tire_force_node.models import (make_model, MAX_SLIP_ANGLE, MIN_SLIP_RATIO, MODEL_CLASSES,
+                                    MODEL_NAMES, TireModel)
 from tire_force_node.models.mf61 import coefficients as coefficients_module
 from tire_force_node.models.mf61 import MF61
+from tire_force_node.models.mf61.model import shipped_tir_files
 
 
 def test_registered_as_the_fourth_model():
@@ -78,3 +80,25 @@ def test_file_is_parsed_once_per_model(monkeypatch):
     model.outputs(np.zeros(100), 0.0, 4000.0)
     with pytest.raises(AssertionError, match='read again'):
         model.with_parameters(friction_scale=0.9)  # a new model object reads its file
+
+
+def test_full_outputs_condition_their_inputs_as_forces_do():
+    # Clamped below a locked wheel and beyond MAX_SLIP_ANGLE, the speed's magnitude used.
+    model = make_model('mf61')
+    kappa = np.array([-3.0, -1.0, 0.2])[:, None]
+    alpha = np.array([-2.0, 0.1, 2.0])[None, :]
+    out = model.outputs(kappa, alpha, 4000.0, speed=-12.0, camber=0.01)
+    conditioned = model.outputs(np.maximum(kappa, MIN_SLIP_RATIO),
+                                np.clip(alpha, -MAX_SLIP_ANGLE, MAX_SLIP_ANGLE), 4000.0,
+                                speed=12.0, camber=0.01)
+    forces = model.forces(kappa, alpha, 4000.0, speed=-12.0, camber=0.01)
+    assert all(values.shape == (3, 3) for values in out)
+    for a, b in zip(out, conditioned):
+        np.testing.assert_array_equal(a, b)
+    for a, b in zip((out.fx, out.fy, out.mz), forces):
+        np.testing.assert_array_equal(a, b)
+
+
+def test_tir_file_description_lists_the_shipped_files():
+    spec = {spec.name: spec for spec in MF61.PARAMETERS}['tir_file']
+    assert f'({", ".join(shipped_tir_files())})' in spec.description

@@ -15,7 +15,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 import math
-from typing import Any, ClassVar, Dict, Mapping, NamedTuple, Optional, Tuple, Union
+from typing import (Any, Callable, ClassVar, Dict, Mapping, NamedTuple, Optional, Sequence,
+                    Tuple, Union)
 
 import numpy as np
 
@@ -176,6 +177,21 @@ class TireModel:
         :param camber: inclination angle in rad; models without camber ignore it.
         :return: ``ForceResult(fx, fy, mz)`` of arrays with the broadcast shape.
         """
+        return ForceResult(*self._evaluate_conditioned(
+            self._evaluate, slip_ratio, slip_angle, normal_load, speed, camber))
+
+    @staticmethod
+    def _evaluate_conditioned(equations: Callable[[Inputs], Sequence[np.ndarray]],
+                              slip_ratio: ArrayLike, slip_angle: ArrayLike,
+                              normal_load: ArrayLike, speed: ArrayLike,
+                              camber: ArrayLike) -> Tuple[np.ndarray, ...]:
+        """
+        Return ``equations(inputs)`` for the conditioned inputs, zero where Fz <= 0.
+
+        The conditioning of :meth:`forces`, for it and for models with more outputs:
+        broadcast, clamp kappa and alpha, take the speed's magnitude, and replace an
+        unloaded sample's Fz by 1 N (:class:`Inputs`) whose outputs are then zeroed.
+        """
         kappa, alpha, fz, u, gamma = np.broadcast_arrays(
             *(np.asarray(v, dtype=float) for v in
               (slip_ratio, slip_angle, normal_load, speed, camber)))
@@ -187,9 +203,7 @@ class TireModel:
             speed=np.abs(u),
             camber=np.array(gamma, dtype=float),
         )
-        fx, fy, mz = self._evaluate(inputs)
-        return ForceResult(np.where(loaded, fx, 0.0), np.where(loaded, fy, 0.0),
-                           np.where(loaded, mz, 0.0))
+        return tuple(np.where(loaded, value, 0.0) for value in equations(inputs))
 
     def clamp_counts(self, slip_ratio: ArrayLike, slip_angle: ArrayLike,
                      normal_load: ArrayLike, speed: ArrayLike = 15.0,

@@ -67,7 +67,7 @@ class MF61(TireModel):
     PARAMETERS = (
         Parameter('tir_file', DEFAULT_TIR_FILE, '',
                   'Tyre property file (.tir, FITTYP 61 or 62): the name of a shipped file '
-                  '(car_205_60R15.tir, van_185_80R14.tir) or a path', kind='string'),
+                  f'({", ".join(shipped_tir_files())}) or a path', kind='string'),
         Parameter('pressure', 0.0, 'Pa',
                   'Inflation pressure, Pa; 0 uses the INFLPRES of the file. Must lie in '
                   'its [PRESMIN, PRESMAX]', minimum=0.0, maximum=1.0e8, sentinel=0.0),
@@ -123,19 +123,13 @@ class MF61(TireModel):
         Mx is the overturning moment, My the rolling resistance moment (negative for
         forward rolling: it opposes the wheel's spin about +y).
         """
-        kappa, alpha, fz, u, gamma = np.broadcast_arrays(
-            *(np.asarray(v, dtype=float) for v in
-              (slip_ratio, slip_angle, normal_load, speed, camber)))
-        loaded = fz > 0.0
-        out = self._outputs(Inputs(
-            slip_ratio=np.maximum(kappa, MIN_SLIP_RATIO),
-            slip_angle=np.clip(alpha, -MAX_SLIP_ANGLE, MAX_SLIP_ANGLE),
-            normal_load=np.where(loaded, fz, 1.0),
-            speed=np.abs(u),
-            camber=np.array(gamma, dtype=float),
-        ))
-        return FullResult(*(np.where(loaded, v, 0.0) for v in
-                            (out.fx, out.fy, fz, out.mx, out.my, out.mz)))
+        def full(inputs: Inputs) -> Tuple[np.ndarray, ...]:
+            out = self._outputs(inputs)
+            # The conditioned Fz is the given one wherever it is kept (Fz > 0).
+            return out.fx, out.fy, inputs.normal_load, out.mx, out.my, out.mz
+
+        return FullResult(*self._evaluate_conditioned(full, slip_ratio, slip_angle,
+                                                      normal_load, speed, camber))
 
     def clamp_counts(self, slip_ratio: ArrayLike, slip_angle: ArrayLike,
                      normal_load: ArrayLike, speed: ArrayLike = 15.0,
