@@ -21,7 +21,8 @@ exactly; in any combined direction |Fx|/Dx and |Fy|/Dy stay inside the unit elli
 from __future__ import annotations
 
 import math
-from typing import Dict, Tuple
+from types import SimpleNamespace
+from typing import Any, Dict, Tuple
 
 import numpy as np
 
@@ -41,11 +42,19 @@ _PERCENT = 100.0
 _DEG = 180.0 / math.pi
 
 
-def magic_formula(x: np.ndarray, b: np.ndarray, c: np.ndarray, d: np.ndarray,
-                  e: np.ndarray) -> np.ndarray:
-    """Return D sin(C atan(B x - E (B x - atan(B x)))), the Magic Formula without shifts."""
+#: numpy's elementwise sin and atan: the default ``ops`` of :func:`magic_formula`.
+NUMPY_TRIG = SimpleNamespace(sin=np.sin, atan=np.arctan)
+
+
+def magic_formula(x: Any, b: Any, c: Any, d: Any, e: Any, ops: Any = NUMPY_TRIG) -> Any:
+    """
+    Return D sin(C atan(B x - E (B x - atan(B x)))), the Magic Formula without shifts.
+
+    ``ops`` supplies ``sin`` and ``atan``: numpy's by default; mf61 passes its own ops
+    namespace, so the same formula also runs per sample on Python floats.
+    """
     bx = b * x
-    return d * np.sin(c * np.arctan(bx - e * (bx - np.arctan(bx))))
+    return d * ops.sin(c * ops.atan(bx - e * (bx - ops.atan(bx))))
 
 
 def bakker_coefficients(output: str, load_kn: np.ndarray) -> Tuple[np.ndarray, ...]:

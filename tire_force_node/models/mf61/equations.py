@@ -28,6 +28,7 @@ from typing import Any, NamedTuple
 
 import numpy as np
 
+from tire_force_node.models.magic_formula import magic_formula
 from tire_force_node.models.mf61.coefficients import Coefficients
 
 #: Small number of the book (4.E6a) keeping denominators away from zero.
@@ -92,12 +93,6 @@ class Outputs(NamedTuple):
     fx0: Any
     fy0: Any
     mz0: Any
-
-
-def magic_sine(x: Any, b: Any, c: Any, d: Any, e: Any, ops: Any) -> Any:
-    """Return D sin(C atan(B x - E (B x - atan(B x))))."""
-    bx = b * x
-    return d * ops.sin(c * ops.atan(bx - e * (bx - ops.atan(bx))))
 
 
 def weighting(x: Any, b: Any, c: Any, e: Any, ops: Any) -> Any:
@@ -166,7 +161,7 @@ def evaluate(c: Coefficients, kappa: Any, alpha: Any, gamma: Any, fz: Any, speed
     kappa_x = kappa + shx
     ex = ops.minimum((c['PEX1'] + c['PEX2'] * dfz + c['PEX3'] * dfz * dfz)
                      * (1.0 - c['PEX4'] * ops.sgn(kappa_x)) * c['LEX'], 1.0)
-    fx0 = magic_sine(kappa_x, bx, cx, dx, ex, ops) + svx
+    fx0 = magic_formula(kappa_x, bx, cx, dx, ex, ops) + svx
 
     # Pure lateral slip (4.E19-4.E30), with camber and at zero camber (for Mz, 4.E32).
     lat = _lateral(c, ops, alpha_s, gamma_s, load, dfz, dpi, lmuy, smooth)
@@ -269,7 +264,8 @@ def _lateral(c: Coefficients, ops: Any, alpha_s: Any, gamma_s: Any, load: Any, d
                      * (1.0 + c['PEY5'] * gamma_s * gamma_s
                         - (c['PEY3'] + c['PEY4'] * gamma_s) * ops.sgn(alpha_y)) * c['LEY'], 1.0)
     by = kya / (cy * dy + EPSILON * ops.sgn(dy))
-    return _Lateral(magic_sine(alpha_y, by, cy, dy, ey, ops) + svy, mu, kya, shy, svy, by, cy)
+    fy0 = magic_formula(alpha_y, by, cy, dy, ey, ops) + svy
+    return _Lateral(fy0, mu, kya, shy, svy, by, cy)
 
 
 def _gyk(c: Coefficients, ops: Any, kappa: Any, alpha_s: Any, gamma_s: Any,
