@@ -2,8 +2,10 @@
 
 import json
 import math
+from pathlib import Path
 import signal
 import subprocess
+import time
 
 from bag_test_utils import BIN, make_drive_bag, NS, run_tool, slip, T0, wheel_messages, \
     write_messages
@@ -162,3 +164,52 @@ def test_bad_arguments_fail_before_starting(tmp_path, args, needle):
     assert done.stderr.startswith('tire_force_replay: error: ') and needle in done.stderr
     assert done.stderr.count('\n') == 1
     assert not (tmp_path / 'out').exists()
+
+
+def _children(pid):
+    """Return the ids of the processes whose parent is ``pid``."""
+    children = []
+    for stat in Path('/proc').glob('[0-9]*/stat'):
+        try:
+            fields = stat.read_text().rsplit(')', 1)[1].split()
+        except OSError:
+            continue  # exited meanwhile
+        if int(fields[1]) == pid:
+            children.append(int(stat.parent.name))
+    return children
+
+
+def _running(pid):
+    """Say whether process ``pid`` exists and is not a zombie."""
+    try:
+        return Path(f'/proc/{pid}/stat').read_text().rsplit(')', 1)[1].split()[0] != 'Z'
+    except OSError:
+        return False
+
+
+def test_ctrl_c_stops_the_node_and_writes_no_bag(tmp_path):
+    # 4 s of recorded time paced at --rate 1: the replay is surely still sending when the
+    # signal comes, once its staging folder for OUT exists.
+    bag = make_drive_bag(tmp_path / 'drive', rate=50.0, duration=4.0)
+    out = tmp_path / 'out'
+    replay = subprocess.Popen([str(BIN / 'tire_force_replay'), str(bag), str(out),
+                               '--rate', '1'], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                              text=True)
+    try:
+        deadline = time.monotonic() + 60.0
+        while not list(tmp_path.glob('.out.*.tmp')):
+            assert replay.poll() is None and time.monotonic() < deadline, \
+                replay.communicate()
+            time.sleep(0.05)
+        node, = _children(replay.pid)
+        # To the replay alone, not its process group: the tool itself must stop the node.
+        replay.send_signal(signal.SIGINT)
+        stdout, stderr = replay.communicate(timeout=30)
+    finally:
+        if replay.poll() is None:
+            replay.kill()
+            replay.wait()
+    assert replay.returncode == 130
+    assert stderr == 'tire_force_replay: interrupted\n' and stdout == ''
+    assert not _running(node)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ['drive']

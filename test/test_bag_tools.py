@@ -108,3 +108,47 @@ def test_drive_bag_reads_back_like_the_scenario(tmp_path):
         for series in expected:
             data = read_topic(bag, f'/{series.wheel}/velocity', decode.KINDS['velocity'])
             assert np.array_equal(data.values['speed'], series.speed)
+
+
+def _main_after_ctrl_c(main, argv):
+    """Return ``main(argv)``'s exit code; fail the test (not the session) if Ctrl-C escapes."""
+    try:
+        return main(argv)
+    except KeyboardInterrupt:
+        pytest.fail('KeyboardInterrupt escaped main (a traceback for the user)')
+
+
+def test_ctrl_c_while_making_a_bag_keeps_the_previous_one(tmp_path, capsys, monkeypatch):
+    out = tmp_path / 'bag'
+    assert make_bag.main([str(out), '--rate', '10', '--duration', '1']) == 0
+    original = make_bag.write_bag
+
+    def interrupted(path, *args, **kwargs):
+        original(path, *args, **kwargs)
+        raise KeyboardInterrupt  # Ctrl-C once the staged bag is complete
+    monkeypatch.setattr(make_bag, 'write_bag', interrupted)
+    capsys.readouterr()
+    assert _main_after_ctrl_c(make_bag.main, [str(out), '--rate', '50', '--duration', '1',
+                                              '--overwrite']) == 130
+    assert capsys.readouterr().err == 'tire_force_make_bag: interrupted\n'
+    with BagReader(out) as bag:  # the previous bag, intact
+        assert bag.counts['/front_left/slip'] == 10
+    assert sorted(p.name for p in tmp_path.iterdir()) == ['bag']
+
+
+def test_ctrl_c_while_comparing_keeps_the_previous_report(tmp_path, capsys, monkeypatch):
+    bag = tmp_path / 'bag'
+    assert make_bag.main([str(bag), '--rate', '10', '--duration', '1']) == 0
+    report = tmp_path / 'report'
+    assert compare.main([str(bag), '--out', str(report), '--models', 'dugoff']) == 0
+    before = {p.name: p.read_bytes() for p in report.iterdir()}
+
+    def interrupted(*args, **kwargs):
+        raise KeyboardInterrupt  # Ctrl-C with the other files of the report written
+    monkeypatch.setattr('tire_force_node.bag.report.plot_errors', interrupted)
+    capsys.readouterr()
+    assert _main_after_ctrl_c(compare.main, [str(bag), '--out', str(report), '--models',
+                                             'mf61']) == 130
+    assert capsys.readouterr().err == 'tire_force_compare: interrupted\n'
+    assert {p.name: p.read_bytes() for p in report.iterdir()} == before
+    assert sorted(p.name for p in tmp_path.iterdir()) == ['bag', 'report']

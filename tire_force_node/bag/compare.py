@@ -18,7 +18,7 @@ import sys
 from typing import Dict, List, Optional, Sequence, Tuple
 
 from tire_force_node.bag import comparison as comparing
-from tire_force_node.bag.errors import BagError, fail, ToolError, warn
+from tire_force_node.bag.errors import BagError, fail, interrupted, ToolError, warn
 from tire_force_node.bag.report import write_report
 from tire_force_node.bag.store import atomic_directory, check_output_dir
 from tire_force_node.models import make_model, MODEL_NAMES, TireModel
@@ -126,6 +126,8 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
         result, written = run(args)
     except (BagError, ToolError, ParamsFileError, OSError, ValueError) as error:
         return fail(TOOL, error)
+    except KeyboardInterrupt:  # the staged report is removed on the way out
+        return interrupted(TOOL)
     for check in result.recorded_checks:
         print(f'{Path(check["bag"]).name} {check["wheel"]}: {check["compared"]} node outputs '
               f'against {", ".join(check["models"])}: largest difference '

@@ -7,6 +7,9 @@ from typing import Optional, TextIO
 
 from tire_force_node.atomic_write import PathLike
 
+#: Exit code after Ctrl-C: 128 + SIGINT (2), as a shell reports a process it interrupted.
+EXIT_INTERRUPTED = 130
+
 
 def where(path: PathLike, topic: Optional[str] = None) -> str:
     """Return ``'FILE'`` or ``'FILE: topic TOPIC'``, the prefix of every bag message."""
@@ -41,3 +44,9 @@ def fail(tool: str, error: BaseException, stream: Optional[TextIO] = None) -> in
     """Print ``tool: error: message`` on one line to stderr; return the exit code 1."""
     print(f'{tool}: error: {_one_line(str(error))}', file=stream or sys.stderr)
     return 1
+
+
+def interrupted(tool: str, stream: Optional[TextIO] = None) -> int:
+    """Print ``tool: interrupted`` (Ctrl-C) to stderr; return the shell's code for SIGINT."""
+    print(f'{tool}: interrupted', file=stream or sys.stderr)
+    return EXIT_INTERRUPTED

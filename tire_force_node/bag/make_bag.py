@@ -18,7 +18,7 @@ from typing import List, Optional, Sequence
 import numpy as np
 from tire_force_node import conversion
 from tire_force_node.bag import scenarios, topics
-from tire_force_node.bag.errors import fail, ToolError
+from tire_force_node.bag.errors import fail, interrupted, ToolError
 from tire_force_node.bag.progress import progress
 from tire_force_node.bag.store import (atomic_directory, BagWriter, check_output_dir,
                                        MESSAGES, serialize, STORAGES)
@@ -148,6 +148,8 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
         count = run(args)
     except (ToolError, OSError) as error:
         return fail(TOOL, error)
+    except KeyboardInterrupt:  # the staged bag is removed on the way out
+        return interrupted(TOOL)
     print(f'{args.out}: {count} messages, scenario {args.scenario}, storage {args.storage}')
     return 0
 

@@ -45,7 +45,7 @@ from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy
 from rclpy.signals import SignalHandlerOptions
 from tire_force_node import conversion
 from tire_force_node.bag import topics
-from tire_force_node.bag.errors import BagError, fail, ToolError, warn
+from tire_force_node.bag.errors import BagError, fail, interrupted, ToolError, warn
 from tire_force_node.bag.progress import progress
 from tire_force_node.bag.store import (atomic_directory, BagReader, BagWriter,
                                        check_output_dir, deserialize, reading, serialize,
@@ -221,15 +221,21 @@ class NodeProcess:
         return ' | '.join(self.log.read().strip().splitlines()[-3:])
 
     def stop(self) -> None:
-        """Stop the node: SIGINT, then SIGKILL if it has not exited after 10 s."""
-        if self.process.poll() is None:
-            self.process.send_signal(signal.SIGINT)
-            try:
-                self.process.wait(timeout=10.0)
-            except subprocess.TimeoutExpired:
-                self.process.kill()
-                self.process.wait()
-        self.log.close()
+        """Stop the node: SIGINT, then SIGKILL after 10 s or at a second Ctrl-C."""
+        try:
+            if self.process.poll() is None:
+                self.process.send_signal(signal.SIGINT)
+                try:
+                    self.process.wait(timeout=10.0)
+                except subprocess.TimeoutExpired:
+                    self.process.kill()
+                    self.process.wait()
+        except KeyboardInterrupt:
+            self.process.kill()
+            self.process.wait()
+            raise
+        finally:
+            self.log.close()
 
 
 class Player:
@@ -453,11 +459,16 @@ def run(args: argparse.Namespace) -> Stats:
                             'input subscriptions and force publishers', node)
             return _play(args, player, node, groups, settings, bag, wheels)
         finally:
-            if player is not None:
-                player.destroy()
-            if node is not None:
-                node.stop()
-            rclpy.try_shutdown(context=context)
+            # Nested, so that a Ctrl-C in one step of the clean-up still runs the next.
+            try:
+                if player is not None:
+                    player.destroy()
+            finally:
+                try:
+                    if node is not None:
+                        node.stop()
+                finally:
+                    rclpy.try_shutdown(context=context)
 
 
 def _play(args: argparse.Namespace, player: Player, node: Optional[NodeProcess],
@@ -584,6 +595,8 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
         stats = run(args)
     except (BagError, ToolError, OSError) as error:
         return fail(TOOL, error)
+    except KeyboardInterrupt:  # run() has stopped the node and removed a partial OUT
+        return interrupted(TOOL)
     sent = ', '.join(f'{count} {kind}' for kind, count in stats.sent.items() if count)
     print(f'{args.out}: sent {sent}; slips answered {stats.answered} of {stats.expected} '
           f'expected ({stats.sent["slip"] - stats.expected} not answerable: invalid or '
