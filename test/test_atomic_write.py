@@ -35,3 +35,12 @@ def test_error_names_the_target_not_the_temporary(tmp_path):
     with pytest.raises(OSError) as info:
         write_text(target, 'x')
     assert str(target) in str(info.value) and '.tmp' not in str(info.value)
+
+
+def test_another_files_error_inside_the_block_keeps_its_name(tmp_path):
+    missing = tmp_path / 'input.csv'
+    with pytest.raises(FileNotFoundError) as info:
+        with atomic_path(tmp_path / 'out.txt'):
+            missing.read_text()
+    assert info.value.filename == str(missing)
+    assert os.listdir(tmp_path) == []

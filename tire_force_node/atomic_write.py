@@ -10,7 +10,7 @@ import contextlib
 import os
 from pathlib import Path
 import tempfile
-from typing import Iterator, Union
+from typing import Iterator, Optional, Union
 
 PathLike = Union[str, 'os.PathLike[str]']
 
@@ -21,7 +21,8 @@ def atomic_path(target: PathLike) -> Iterator[Path]:
     Yield a temporary path to write; rename it to ``target`` when the block succeeds.
 
     The file gets the permissions of an ordinary new file (0666 less the umask), not the
-    private 0600 of a temporary one. An ``OSError`` names ``target``, not the temporary name.
+    private 0600 of a temporary one. An ``OSError`` about the temporary file, the target or
+    its folders names ``target``; other files' errors raised in the block pass unchanged.
     """
     target = Path(target)
     tmp_path = None
@@ -35,10 +36,20 @@ def atomic_path(target: PathLike) -> Iterator[Path]:
         os.chmod(tmp_path, 0o666 & ~_umask())
         os.replace(tmp_path, target)
     except OSError as error:
+        if not _concerns(error, target, tmp_path):
+            raise  # another file's error, raised inside the block: keep its own name
         raise OSError(error.errno, error.strerror or str(error), str(target)) from error
     finally:
         if tmp_path is not None and tmp_path.exists():
             tmp_path.unlink()
+
+
+def _concerns(error: OSError, target: Path, tmp_path: Optional[Path]) -> bool:
+    """Return whether ``error`` is about the target, its folders or its temporary file."""
+    if error.filename is None:
+        return True
+    name = Path(os.fsdecode(error.filename))
+    return name == tmp_path or name == target or name in target.parents
 
 
 def _umask() -> int:
