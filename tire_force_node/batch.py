@@ -9,8 +9,7 @@ only its own output. Pure numpy, no ROS.
 
 from __future__ import annotations
 
-import math
-from typing import List, NamedTuple, Sequence, Tuple, Union
+from typing import List, NamedTuple, Optional, Sequence, Tuple, Union
 
 import numpy as np
 from tire_force_node.models import TireModel
@@ -28,33 +27,40 @@ class Sample(NamedTuple):
     camber: float
 
 
-def _columns(samples: Sequence[Sample]) -> np.ndarray:
+def columns(samples: Sequence[Sample]) -> np.ndarray:
+    """Return the samples as model input columns: shape (5, len(samples)), float."""
     return np.array(samples, dtype=float).reshape(len(samples), len(Sample._fields)).T
 
 
-def evaluate(model: TireModel, samples: Sequence[Sample]) -> List[Union[Forces, str]]:
+def evaluate(model: TireModel, samples: Sequence[Sample],
+             inputs: Optional[np.ndarray] = None) -> List[Union[Forces, str]]:
     """
     Return per sample (Fx, Fy, Mz) in N and N*m, or the reason it has none.
 
-    A reason is the text of the model's exception or ``non-finite result (...)``.
+    ``inputs`` are the samples' :func:`columns` when the caller has them already. A reason
+    is the text of the model's exception or ``non-finite result (...)``.
     """
     count = len(samples)
     try:
-        results = model.forces(*_columns(samples))
-        rows = list(zip(*(np.broadcast_to(np.asarray(r, dtype=float), (count,)).tolist()
-                          for r in results)))
+        fx, fy, mz = model.forces(*(columns(samples) if inputs is None else inputs))
+        # One array for all results: a scalar result is broadcast, a wrong shape raises.
+        results = np.empty((3, count))
+        results[0], results[1], results[2] = fx, fy, mz
     except Exception as error:  # a failing model must not stop the node
         if count == 1:
             return [f'{type(error).__name__}: {error}']
         # Find the sample(s) that fail; the others keep their result.
         return [evaluate(model, [sample])[0] for sample in samples]
-    return [row if all(math.isfinite(v) for v in row) else f'non-finite result {row}'
-            for row in rows]
+    finite = np.isfinite(results).all(axis=0).tolist()
+    return [row if ok else f'non-finite result {row}'
+            for row, ok in zip(zip(*results.tolist()), finite)]
 
 
-def clamped_inputs(model: TireModel, samples: Sequence[Sample]) -> List[Tuple[str, ...]]:
+def clamped_inputs(model: TireModel, samples: Sequence[Sample],
+                   inputs: Optional[np.ndarray] = None) -> List[Tuple[str, ...]]:
     """Return per sample the names of the inputs the model clamps (empty: none)."""
-    if not any(model.clamp_counts(*_columns(samples)).values()):
+    if not any(model.clamp_counts(*(columns(samples) if inputs is None else inputs))
+               .values()):
         return [()] * len(samples)
     return [tuple(name for name, n in model.clamp_counts(*sample).items() if n)
             for sample in samples]

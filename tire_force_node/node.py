@@ -323,8 +323,9 @@ class TireForceNode(Node):
         """Publish the outputs of queued slips that share one state."""
         state = items[0].state
         samples = [item.sample for item in items]
-        results = batch.evaluate(state.model, samples)
-        clamped = batch.clamped_inputs(state.model, samples)
+        inputs = batch.columns(samples)
+        results = batch.evaluate(state.model, samples, inputs)
+        clamped = batch.clamped_inputs(state.model, samples, inputs)
         for item, result, names in zip(items, results, clamped):
             wheel = item.wheel
             if isinstance(result, str):
@@ -339,7 +340,7 @@ class TireForceNode(Node):
         if not state.publish_all_models:
             return
         for name, model in state.models.items():
-            for item, result in zip(items, batch.evaluate(model, samples)):
+            for item, result in zip(items, batch.evaluate(model, samples, inputs)):
                 publisher = item.wheel.per_model.get(name)
                 if isinstance(result, str):
                     self._model_error(item, model, result)
