@@ -155,12 +155,14 @@ def metrics_json(comparison: Comparison) -> str:
 
 
 def load_bands(series: Sequence[WheelSeries]) -> List[np.ndarray]:
-    """Return the band edges of the loads, N: equal shares of all samples."""
+    """Return the band edges of the loads, N: equal shares of all samples, none empty."""
     loads = np.concatenate([s.samples.normal_load[s.has_reference] for s in series])
     if loads.size == 0:
         return []
     edges = np.quantile(loads, np.linspace(0.0, 1.0, LOAD_BANDS + 1))
-    return [edges[i:i + 2] for i in range(LOAD_BANDS) if edges[i + 1] > edges[i]] \
+    # With few distinct loads a band between two quantiles can hold no sample at all.
+    return [edges[i:i + 2] for i in range(LOAD_BANDS) if edges[i + 1] > edges[i]
+            and np.any((loads >= edges[i]) & (loads <= edges[i + 1]))] \
         or [np.array([loads.min(), loads.max()])]
 
 
