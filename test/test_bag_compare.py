@@ -10,7 +10,7 @@ import pytest
 from tire_force_node.bag import compare, topics
 from tire_force_node.bag.decode import TopicData
 from tire_force_node.bag.samples import pair_inputs
-from tire_force_node.bag.store import MESSAGES
+from tire_force_node.bag.store import MESSAGES, STRING_CLASS
 from tire_force_node.conversion import build_wrench_stamped
 from tire_force_node.models import make_model
 from tire_force_node.param_file import write_params_file
@@ -279,3 +279,47 @@ def test_pairing_follows_the_nodes_rule():
     assert np.array_equal(samples.stamp, [e[0] for e in expected])
     assert np.array_equal(samples.normal_load, [e[1] for e in expected])
     assert np.array_equal(samples.speed, [e[2] for e in expected])
+
+
+def record_bag(path, speed_value, load_timeout=0.05):
+    """Write slips without W/velocity and the replay's model record; return (path, samples)."""
+    record = json.dumps({'from_stamp_ns': T0, 'model': 'dugoff', 'parameters': {},
+                         'speed': speed_value, 'load_timeout': load_timeout})
+    samples = [(-0.05, 0.02, 4000.0, None), (-0.2, 0.1, 5000.0, None)]
+    extra = [(topics.MODEL_RECORD_TOPIC, topics.STRING, T0, STRING_CLASS(data=record))]
+    return hand_bag(path, samples, extra=extra), samples
+
+
+def test_a_replayed_bags_record_overrides_speed_and_load_timeout(tmp_path, capsys):
+    bag, samples = record_bag(tmp_path / 'bag', 20.0)
+    code, _, err, metrics = run(tmp_path, capsys, bag, '--models', 'dugoff', '--speed', '10',
+                                '--load-timeout', '0.1')
+    assert code == 0, err
+    notes = [f'tire_force_compare: warning: {bag}: --speed 10 m/s not used: the bag records '
+             "the node's own speed 20 m/s (/tire_force_replay/active_model)",
+             f'tire_force_compare: warning: {bag}: --load-timeout 0.1 s not used: the bag '
+             "records the node's own load_timeout 0.05 s (/tire_force_replay/active_model)"]
+    assert err.splitlines() == notes
+    assert [f'{bag}: ' + n.split(f'{bag}: ', 1)[1] for n in notes] == metrics['notes']
+    # The errors are those at the recorded 20 m/s, which differ from those at 10 m/s.
+    rmse = {}
+    for u in (20.0, 10.0):
+        errors = [float(make_model('dugoff').forces(k, a, fz, u).fy
+                        - make_model('magic_formula').forces(k, a, fz, u).fy)
+                  for k, a, fz, _ in samples]
+        rmse[u] = math.sqrt(sum(e * e for e in errors) / len(errors))
+    assert row(metrics, 'all', 'dugoff', 'fy')['rmse'] == pytest.approx(rmse[20.0], rel=1e-12)
+    assert abs(rmse[20.0] - rmse[10.0]) > 1.0
+    # The same values given, or none: nothing to say.
+    for options in (['--speed', '20', '--load-timeout', '0.05'], []):
+        code, _, err, metrics = run(tmp_path, capsys, bag, '--models', 'dugoff', *options)
+        assert code == 0 and err == '' and metrics['notes'] == []
+
+
+def test_a_bad_speed_in_the_model_record_is_a_one_line_error(tmp_path, capsys):
+    bag, _ = record_bag(tmp_path / 'bag', math.nan)
+    code, _, err, _ = run(tmp_path, capsys, bag, '--models', 'dugoff')
+    assert code == 1 and err.count('\n') == 1
+    assert err.startswith(f'tire_force_compare: error: {bag}: topic '
+                          '/tire_force_replay/active_model: bad model record') \
+        and 'speed nan is not a finite number >= 0' in err

@@ -146,8 +146,6 @@ def test_attached_node_with_rejected_and_stale_slips(tmp_path, attached_node):
 @pytest.mark.parametrize('args, needle', [
     (['{tmp}/missing', '{tmp}/out'], 'missing: no such file or directory'),
     (['{bag}', '{bag}'], 'exists already; pass --overwrite'),
-    (['{bag}', '{tmp}/out', '--switch', '1:pacejka'], "unknown model 'pacejka'"),
-    (['{bag}', '{tmp}/out', '--switch', 'soon:dugoff'], 'expected T:MODEL'),
     (['{bag}', '{tmp}/out', '--params-file', '{tmp}/none.yaml'], 'no such parameter file'),
     (['{tmp}/empty', '{tmp}/out'], "missing the node's input topics"),
     (['{tmp}/truncated', '{tmp}/out'], 'truncated or corrupted'),
@@ -164,6 +162,17 @@ def test_bad_arguments_fail_before_starting(tmp_path, args, needle):
     assert done.stderr.startswith('tire_force_replay: error: ') and needle in done.stderr
     assert done.stderr.count('\n') == 1
     assert not (tmp_path / 'out').exists()
+
+
+def test_a_switch_after_the_last_input_is_refused(tmp_path):
+    # 5 samples at 10 Hz: the last stamp is 0.4 s after the first.
+    bag = make_drive_bag(tmp_path / 'drive', rate=10.0, duration=0.5)
+    done = run_tool('tire_force_replay', bag, tmp_path / 'out', '--switch', '0.4:dugoff',
+                    '--switch', '0.45:mf61')
+    assert done.returncode == 1
+    assert done.stderr == ('tire_force_replay: error: --switch 0.45:mf61: T is after the '
+                           'last input of the bag (0.400 s from the first stamp)\n')
+    assert sorted(p.name for p in tmp_path.iterdir()) == ['drive']
 
 
 def _children(pid):

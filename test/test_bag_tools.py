@@ -1,12 +1,14 @@
 """The bag tools' command lines: help, tire_force_make_bag options, atomic outputs."""
 
+import math
 from pathlib import Path
 
 from bag_test_utils import read_topic, run_tool
 import numpy as np
 import pytest
-from tire_force_node.bag import compare, decode, make_bag, scenarios, topics
+from tire_force_node.bag import compare, comparison, decode, make_bag, replay, scenarios, topics
 from tire_force_node.bag.store import BagReader
+from tire_force_node.ros_parameters import SETTINGS
 
 TOOLS = ('tire_force_make_bag', 'tire_force_replay', 'tire_force_compare')
 
@@ -36,7 +38,6 @@ def test_paper_bag_in_mcap_with_namespace_and_measured_topic(tmp_path):
 @pytest.mark.parametrize('args, needle', [
     (['--wheels', 'a,b,c'], 'the drive scenario has 4 wheels'),
     (['--noise', '5'], 'give --measured MODEL'),
-    (['--rate', '-1'], '--rate must be a positive'),
     (['--duration', '0.01'], 'need 2+'),
     (['--wheels', 'a,a,b,c'], 'distinct wheel names'),
 ])
@@ -45,6 +46,58 @@ def test_bad_options(tmp_path, capsys, args, needle):
     err = capsys.readouterr().err
     assert err.startswith('tire_force_make_bag: error: ') and needle in err
     assert not (tmp_path / 'out').exists()
+
+
+# Every numeric option of the three tools, with values the tool must refuse.
+BAD_NUMBERS = {
+    'tire_force_make_bag': [
+        ('--rate', '0'), ('--rate', '-1'), ('--rate', 'nan'), ('--rate', 'inf'),
+        ('--duration', '0'), ('--duration', '-2'), ('--duration', 'nan'),
+        ('--seed', '-1'), ('--seed', '1.5'), ('--noise', '-1'), ('--noise', 'nan')],
+    'tire_force_replay': [
+        ('--rate', '-1'), ('--rate', 'nan'), ('--rate', 'inf'), ('--timeout', '0'),
+        ('--timeout', 'nan'), ('--discovery-timeout', '-5'), ('--switch', 'soon:dugoff'),
+        ('--switch', '-1:dugoff'), ('--switch', 'nan:dugoff'), ('--switch', 'inf:dugoff'),
+        ('--switch', '1'), ('--switch', '1:pacejka')],
+    'tire_force_compare': [
+        ('--speed', 'nan'), ('--speed', '-1'), ('--speed', 'inf'), ('--load-timeout', '-1'),
+        ('--load-timeout', 'nan'), ('--load-timeout', 'x')],
+}
+POSITIONAL = {'tire_force_make_bag': ['{tmp}/out'], 'tire_force_replay': ['{tmp}/in', '{tmp}/out'],
+              'tire_force_compare': ['{tmp}/in', '--out', '{tmp}/out']}
+MAINS = {'tire_force_make_bag': make_bag.main, 'tire_force_replay': replay.main,
+         'tire_force_compare': compare.main}
+
+
+def usage_error(tool, argv, capsys):
+    """Run ``tool``'s main on ``argv``; return its one-line usage error (exit code 2)."""
+    with pytest.raises(SystemExit) as exit_:
+        MAINS[tool](argv)
+    err = capsys.readouterr().err
+    assert exit_.value.code == 2 and err.count('\n') == 1, err
+    return err
+
+
+@pytest.mark.parametrize('tool, option, value', [
+    (tool, option, value) for tool, cases in BAD_NUMBERS.items() for option, value in cases])
+def test_numeric_options_are_checked_at_parse_time(tmp_path, capsys, tool, option, value):
+    # OPTION=VALUE: argparse would take '-1:dugoff' after a space for an option.
+    argv = [a.format(tmp=tmp_path) for a in POSITIONAL[tool]] + [f'{option}={value}']
+    err = usage_error(tool, argv, capsys)
+    assert err.startswith(f'{tool}: error: argument {option}: ') and repr(value) in err
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_compare_takes_the_node_ranges_of_speed_and_load_timeout(tmp_path, capsys):
+    # The node accepts finite values >= its minimum (0) and nothing below it.
+    for name in ('speed', 'load_timeout'):
+        option, minimum = '--' + name.replace('_', '-'), SETTINGS[name].minimum
+        args = compare.parse_args(['bag', '--out', 'out', option, repr(minimum)])
+        assert getattr(args, name) == minimum
+        below = repr(math.nextafter(minimum, -math.inf))
+        assert usage_error('tire_force_compare', ['bag', '--out', 'out', option, below],
+                           capsys).startswith(f'tire_force_compare: error: argument {option}')
+        assert getattr(comparison, f'DEFAULT_{name.upper()}') == SETTINGS[name].default
 
 
 def test_unknown_model_is_a_usage_error(tmp_path, capsys):

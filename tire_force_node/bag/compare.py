@@ -19,6 +19,7 @@ from typing import Dict, List, Optional, Sequence, Tuple
 
 from tire_force_node.bag import comparison as comparing
 from tire_force_node.bag.errors import BagError, fail, interrupted, ToolError, warn
+from tire_force_node.bag.options import finite, ToolParser
 from tire_force_node.bag.report import write_report
 from tire_force_node.bag.store import atomic_directory, check_output_dir
 from tire_force_node.models import make_model, MODEL_NAMES, TireModel
@@ -29,8 +30,7 @@ TOOL = 'tire_force_compare'
 
 def parse_args(argv: Optional[Sequence[str]]) -> argparse.Namespace:
     """Parse the command line."""
-    parser = argparse.ArgumentParser(prog=TOOL, description=__doc__.strip().split('\n')[0]
-                                     .split(': ', 1)[1])
+    parser = ToolParser(prog=TOOL, description=__doc__.strip().split('\n')[0].split(': ', 1)[1])
     parser.add_argument('bags', nargs='+', type=Path, metavar='BAG',
                         help='bag directories (or .db3/.mcap files); several give one '
                         'combined report')
@@ -47,12 +47,16 @@ def parse_args(argv: Optional[Sequence[str]]) -> argparse.Namespace:
     parser.add_argument('--namespace', default='', help='topic namespace (default: none)')
     parser.add_argument('--wheels', default='',
                         help='comma-separated wheels (default: every W with a W/slip topic)')
-    parser.add_argument('--speed', type=float, default=15.0,
-                        help="the node's speed parameter, m/s, for wheels without "
-                        "W/velocity (default 15; a replayed bag records the node's own)")
-    parser.add_argument('--load-timeout', type=float, default=0.1,
-                        help="the node's load_timeout, s (default 0.1; a replayed bag "
-                        "records the node's own)")
+    # The node's own ranges (ros_parameters.SETTINGS): finite, >= 0.
+    parser.add_argument('--speed', type=finite(0.0, 'm/s'),
+                        help="the node's speed parameter, m/s, for wheels without W/velocity "
+                        f'(default {comparing.DEFAULT_SPEED:g}); a bag made by '
+                        "tire_force_replay records the node's own, which is used instead "
+                        '(with a warning when it differs)')
+    parser.add_argument('--load-timeout', type=finite(0.0, 's'),
+                        help="the node's load_timeout, s (default "
+                        f'{comparing.DEFAULT_LOAD_TIMEOUT:g}); a replayed bag records the '
+                        "node's own, used instead as for --speed")
     parser.add_argument('--no-fast', action='store_true',
                         help='decode every message with the generic deserializer')
     return parser.parse_args(argv)

@@ -30,6 +30,9 @@ from tire_force_node.models import ForceResult, make_model, MODEL_NAMES, TireMod
 
 MEASURED = 'measured'
 RECORDED = 'recorded'
+#: The node's defaults of its ``speed`` (m/s) and ``load_timeout`` (s) parameters.
+DEFAULT_SPEED = 15.0
+DEFAULT_LOAD_TIMEOUT = 0.1
 #: Columns of a force topic, in conversion.wrench_from_msg order.
 FORCE_COLUMNS = ('fx', 'fy', 'fz', 'mz')
 
@@ -61,6 +64,8 @@ class BagInputs:
     recorded: Dict[str, TopicData] = field(default_factory=dict)
     records: List[ModelRecord] = field(default_factory=list)
     topics: Dict[str, TopicData] = field(default_factory=dict)
+    #: Lines for the reader about this bag (e.g. an option the bag's record overrides).
+    notes: List[str] = field(default_factory=list)
 
 
 def parse_model_records(path: Path, messages: Sequence[bytes]) -> List[ModelRecord]:
@@ -73,21 +78,46 @@ def parse_model_records(path: Path, messages: Sequence[bytes]) -> List[ModelReco
             item = json.loads(text)
             records.append(ModelRecord(int(item['from_stamp_ns']), str(item['model']),
                                        dict(item.get('parameters', {})),
-                                       item.get('speed'), item.get('load_timeout')))
+                                       _setting(item, 'speed'), _setting(item, 'load_timeout')))
         except (ValueError, KeyError, TypeError) as error:
             raise BagError(path, f'bad model record {text[:80]!r}: {error}',
                            topics.MODEL_RECORD_TOPIC) from None
     return sorted(records, key=lambda r: r.from_stamp_ns)
 
 
+def _setting(item: Mapping[str, Any], name: str) -> Optional[float]:
+    """Return a model record's ``speed`` or ``load_timeout`` (None if absent); check it."""
+    value = item.get(name)
+    if value is None:
+        return None
+    value = float(value)
+    if not (math.isfinite(value) and value >= 0.0):
+        raise ValueError(f'{name} {value!r} is not a finite number >= 0')
+    return value
+
+
+def _node_setting(path: Path, name: str, given: Optional[float], recorded: Optional[float],
+                  default: float, unit: str, notes: List[str]) -> float:
+    """Return the value of the node's ``name`` to pair with: the bag's record first."""
+    if recorded is None:
+        return default if given is None else given
+    if given is not None and given != recorded:
+        option = '--' + name.replace('_', '-')
+        notes.append(f'{path}: {option} {given:g} {unit} not used: the bag records the '
+                     f"node's own {name} {recorded:g} {unit} ({topics.MODEL_RECORD_TOPIC})")
+    return recorded
+
+
 def load_bag(path: Path, reference: str, namespace: str = '',
-             wheels: Optional[Sequence[str]] = None, speed: float = 15.0,
-             load_timeout: float = 0.1, fast: bool = True) -> BagInputs:
+             wheels: Optional[Sequence[str]] = None, speed: Optional[float] = None,
+             load_timeout: Optional[float] = None, fast: bool = True) -> BagInputs:
     """
     Read one bag for the comparison; raise ``BagError`` naming the file and topic.
 
-    ``speed`` and ``load_timeout`` are the node's parameters used to pair the inputs,
-    unless the bag's model record (made by the replay) gives the node's own values.
+    ``speed`` (m/s) and ``load_timeout`` (s) are the node's parameters used to pair the
+    inputs (None: the node's defaults). A bag's model record (made by the replay) gives
+    the node's own values, which take precedence: the pairing must follow what the node
+    did; a note in ``notes`` says when a given value is not used.
     """
     with BagReader(path) as bag:
         found = topics.wheels_in(list(bag.topics), namespace)
@@ -110,11 +140,12 @@ def load_bag(path: Path, reference: str, namespace: str = '',
             bag.require_type(topics.MODEL_RECORD_TOPIC, topics.STRING)
             records = parse_model_records(
                 path, [raw for _, _, raw in bag.messages([topics.MODEL_RECORD_TOPIC])])
-    if records and records[0].speed is not None:
-        speed = float(records[0].speed)
-    if records and records[0].load_timeout is not None:
-        load_timeout = float(records[0].load_timeout)
     inputs = BagInputs(path, chosen, {}, records=records, topics=data)
+    first = records[0] if records else ModelRecord(0, '', {})
+    speed = _node_setting(path, 'speed', speed, first.speed, DEFAULT_SPEED, 'm/s',
+                          inputs.notes)
+    load_timeout = _node_setting(path, 'load_timeout', load_timeout, first.load_timeout,
+                                 DEFAULT_LOAD_TIMEOUT, 's', inputs.notes)
     for wheel in chosen:
         def topic(kind: str) -> Optional[TopicData]:
             return data.get(topics.wheel_topic(namespace, wheel, kind))
@@ -320,9 +351,10 @@ def _best_single_model(samples: WheelSamples, got: Mapping[str, np.ndarray]
 
 
 def _notes(bags: Sequence[BagInputs], comparison: Comparison) -> List[str]:
-    """Return one line per thing the reader should know: exclusions, stale slips, gaps."""
+    """Return a line per thing the reader should know: options, exclusions, stale slips, gaps."""
     notes = []
     for bag in bags:
+        notes += bag.notes
         for data in bag.topics.values():
             if data.excluded:
                 notes.append(f'{bag.path}: topic {data.topic}: excluded {data.excluded} of '

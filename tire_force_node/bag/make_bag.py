@@ -19,6 +19,7 @@ import numpy as np
 from tire_force_node import conversion
 from tire_force_node.bag import scenarios, topics
 from tire_force_node.bag.errors import fail, interrupted, ToolError
+from tire_force_node.bag.options import finite, integer, ToolParser
 from tire_force_node.bag.progress import progress
 from tire_force_node.bag.store import (atomic_directory, BagWriter, check_output_dir,
                                        MESSAGES, serialize, STORAGES)
@@ -83,8 +84,7 @@ def _message(kind: str, series: scenarios.WheelSeries, index: int,
 
 def parse_args(argv: Optional[Sequence[str]]) -> argparse.Namespace:
     """Parse the command line."""
-    parser = argparse.ArgumentParser(prog=TOOL, description=__doc__.strip().split('\n')[0]
-                                     .split(': ', 1)[1])
+    parser = ToolParser(prog=TOOL, description=__doc__.strip().split('\n')[0].split(': ', 1)[1])
     parser.add_argument('out', type=Path, help='bag directory to write (must not exist, '
                         'unless --overwrite)')
     parser.add_argument('--scenario', choices=sorted(scenarios.SCENARIOS), default='drive',
@@ -92,11 +92,12 @@ def parse_args(argv: Optional[Sequence[str]]) -> argparse.Namespace:
                         'braking in a turn with load transfer (default)')
     parser.add_argument('--storage', choices=sorted(STORAGES), default='sqlite3',
                         help='rosbag2 storage (default sqlite3)')
-    parser.add_argument('--rate', type=float, default=100.0,
+    parser.add_argument('--rate', type=finite(0.0, 'Hz', strict=True), default=100.0,
                         help='samples per second on every topic, Hz (default 100)')
-    parser.add_argument('--duration', type=float, default=None,
+    parser.add_argument('--duration', type=finite(0.0, 's', strict=True), default=None,
                         help='length of the bag, s (default: paper 30, drive 20)')
-    parser.add_argument('--seed', type=int, default=0, help='seed of the noise (default 0)')
+    parser.add_argument('--seed', type=integer(0), default=0,
+                        help='seed of the noise, >= 0 (default 0)')
     parser.add_argument('--wheels', default=','.join(topics.DEFAULT_WHEELS),
                         help='comma-separated wheel names (default: %(default)s; the drive '
                         'scenario takes four: front left, front right, rear left, rear '
@@ -107,7 +108,7 @@ def parse_args(argv: Optional[Sequence[str]]) -> argparse.Namespace:
     parser.add_argument('--measured', metavar='MODEL', choices=MODEL_NAMES,
                         help='add W/measured_force made by MODEL (one of '
                         f'{", ".join(MODEL_NAMES)})')
-    parser.add_argument('--noise', type=float, default=0.0,
+    parser.add_argument('--noise', type=finite(0.0, 'N'), default=0.0,
                         help='standard deviation of the noise on measured Fx and Fy, N '
                         '(default 0)')
     parser.add_argument('--overwrite', action='store_true',
@@ -120,14 +121,8 @@ def run(args: argparse.Namespace) -> int:
     wheels: List[str] = [w.strip() for w in args.wheels.split(',') if w.strip()]
     if not wheels or len(set(wheels)) != len(wheels):
         raise ToolError(f'--wheels: need distinct wheel names, got {args.wheels!r}')
-    if not (args.rate > 0 and np.isfinite(args.rate)):
-        raise ToolError(f'--rate must be a positive number of Hz, got {args.rate}')
     duration = scenarios.DEFAULT_DURATION[args.scenario] if args.duration is None \
         else args.duration
-    if not (duration > 0 and np.isfinite(duration)):
-        raise ToolError(f'--duration must be a positive number of s, got {duration}')
-    if not (args.noise >= 0 and np.isfinite(args.noise)):
-        raise ToolError(f'--noise must be a non-negative number of N, got {args.noise}')
     if args.noise > 0 and not args.measured:
         raise ToolError('--noise applies to the measured topic: give --measured MODEL')
     try:

@@ -25,6 +25,7 @@ from __future__ import annotations
 import argparse
 from dataclasses import dataclass, field
 import json
+import math
 import os
 from pathlib import Path
 import shutil
@@ -46,6 +47,7 @@ from rclpy.signals import SignalHandlerOptions
 from tire_force_node import conversion
 from tire_force_node.bag import topics
 from tire_force_node.bag.errors import BagError, fail, interrupted, ToolError, warn
+from tire_force_node.bag.options import finite, ToolParser
 from tire_force_node.bag.progress import progress
 from tire_force_node.bag.store import (atomic_directory, BagReader, BagWriter,
                                        check_output_dir, deserialize, reading, serialize,
@@ -173,22 +175,29 @@ def copy_other_topics(bag: BagReader, writer: BagWriter, namespace: str,
     return count
 
 
-def parse_switches(specs: Sequence[str], duration_s: float) -> List[Tuple[float, str]]:
-    """Return [(T s, model)] sorted, from ``T:MODEL`` texts; raise ``ToolError``."""
-    switches = []
-    for spec in specs:
-        when, sep, model = spec.partition(':')
-        try:
-            at = float(when)
-        except ValueError:
-            at = float('nan')
-        if not sep or not (0.0 <= at <= duration_s):
-            raise ToolError(f'--switch {spec!r}: expected T:MODEL with T in [0, '
-                            f'{duration_s:.3f}] s (bag time from the first stamp)')
-        if model not in MODEL_NAMES:
-            raise ToolError(f'--switch {spec!r}: unknown model {model!r}; valid: '
-                            f'{", ".join(MODEL_NAMES)}')
-        switches.append((at, model))
+def switch_spec(text: str) -> Tuple[float, str]:
+    """Return (T s, model) of a ``--switch T:MODEL`` text (an argparse type function)."""
+    when, sep, model = text.partition(':')
+    try:
+        at = float(when)
+    except ValueError:
+        at = math.nan
+    if not sep or not (math.isfinite(at) and at >= 0.0):
+        raise argparse.ArgumentTypeError(f'expected T:MODEL with T a finite number >= 0 s '
+                                         f'(bag time from the first stamp), got {text!r}')
+    if model not in MODEL_NAMES:
+        raise argparse.ArgumentTypeError(f'unknown model {model!r} in {text!r}; valid: '
+                                         f'{", ".join(MODEL_NAMES)}')
+    return at, model
+
+
+def switches_within(switches: Sequence[Tuple[float, str]],
+                    duration_s: float) -> List[Tuple[float, str]]:
+    """Return ``switches`` sorted by T; raise ``ToolError`` for one after the bag's end."""
+    for at, model in switches:
+        if at > duration_s:
+            raise ToolError(f'--switch {at:g}:{model}: T is after the last input of the bag '
+                            f'({duration_s:.3f} s from the first stamp)')
     return sorted(switches)
 
 
@@ -417,18 +426,14 @@ class Replay:
             self.collect()
 
 
-def _check_arguments(args: argparse.Namespace) -> List[Tuple[float, str]]:
-    """Check the options before anything starts; return the parsed ``--switch`` list."""
+def _check_arguments(args: argparse.Namespace) -> None:
+    """Check the options that argparse cannot, before anything starts."""
     check_output_dir(args.out, args.overwrite, 'metadata.yaml', 'a bag')
-    if not (args.rate >= 0.0 and args.rate < float('inf')):
-        raise ToolError(f'--rate must be 0 (as fast as the node answers) or a positive '
-                        f'factor of the recorded timing, got {args.rate}')
     if args.attach and args.params_file is not None:
         raise ToolError('--attach talks to a running node: --params-file does not apply')
     if args.params_file is not None and not args.params_file.is_file():
         raise ToolError(f'{args.params_file}: no such parameter file')
     args.namespace = topics.normalize_namespace(args.namespace)
-    return parse_switches(args.switch, float('inf'))
 
 
 def run(args: argparse.Namespace) -> Stats:
@@ -481,7 +486,7 @@ def _play(args: argparse.Namespace, player: Player, node: Optional[NodeProcess],
     expected_answers(groups, settings['load_timeout'])
     first = groups[0].stamp
     duration = (groups[-1].stamp - first) / conversion.NS_PER_S
-    switches = parse_switches(args.switch, duration)  # now with the bag's time range
+    switches = switches_within(args.switch, duration)
     stats = Stats()
     model = settings['model']
     streams = {wheel: [(g.stamp, [i for i in g.inputs if i.wheel == wheel]) for g in groups]
@@ -555,8 +560,7 @@ def _play(args: argparse.Namespace, player: Player, node: Optional[NodeProcess],
 
 def parse_args(argv: Optional[Sequence[str]]) -> argparse.Namespace:
     """Parse the command line."""
-    parser = argparse.ArgumentParser(prog=TOOL, description=__doc__.strip().split('\n')[0]
-                                     .split(': ', 1)[1])
+    parser = ToolParser(prog=TOOL, description=__doc__.strip().split('\n')[0].split(': ', 1)[1])
     parser.add_argument('input', type=Path, metavar='IN', help='bag to play')
     parser.add_argument('out', type=Path, metavar='OUT',
                         help='bag to write: inputs sent, node outputs, active model')
@@ -569,15 +573,17 @@ def parse_args(argv: Optional[Sequence[str]]) -> argparse.Namespace:
                         help='name of the node (default tire_force_node)')
     parser.add_argument('--namespace', default='',
                         help="namespace of the node and of the bag's topics (default: none)")
-    parser.add_argument('--rate', type=float, default=0.0,
+    parser.add_argument('--rate', type=finite(0.0, ''), default=0.0,
                         help='pace: factor of the recorded timing (1.0 = as recorded); 0 '
                         '(default) = as fast as the node answers')
     parser.add_argument('--switch', action='append', default=[], metavar='T:MODEL',
+                        type=switch_spec,
                         help="set the node's model to MODEL at bag time T s (from the first "
                         'stamp); repeatable')
-    parser.add_argument('--timeout', type=float, default=5.0,
+    parser.add_argument('--timeout', type=finite(0.0, 's', strict=True), default=5.0,
                         help='wait for an answer or a service reply, s (default 5)')
-    parser.add_argument('--discovery-timeout', type=float, default=30.0,
+    parser.add_argument('--discovery-timeout', type=finite(0.0, 's', strict=True),
+                        default=30.0,
                         help='wait for the node to appear, s (default 30)')
     parser.add_argument('--storage', choices=('sqlite3', 'mcap'), default='sqlite3',
                         help='storage of OUT (default sqlite3)')
