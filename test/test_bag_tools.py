@@ -1,14 +1,20 @@
 """The bag tools' command lines: help, tire_force_make_bag options, atomic outputs."""
 
+import argparse
 import math
 from pathlib import Path
 
 from bag_test_utils import read_topic, run_tool
 import numpy as np
 import pytest
-from tire_force_node.bag import compare, comparison, decode, make_bag, replay, scenarios, topics
+from rclpy.exceptions import NameValidationException
+from rclpy.validate_full_topic_name import validate_full_topic_name
+from rclpy.validate_namespace import validate_namespace
+from rclpy.validate_node_name import validate_node_name
+from tire_force_node.bag import (compare, comparison, decode, make_bag, options, replay,
+                                 scenarios, topics)
 from tire_force_node.bag.store import BagReader
-from tire_force_node.ros_parameters import SETTINGS
+from tire_force_node.ros_parameters import SETTINGS, WHEEL_NAME
 
 TOOLS = ('tire_force_make_bag', 'tire_force_replay', 'tire_force_compare')
 
@@ -23,7 +29,7 @@ def test_paper_bag_in_mcap_with_namespace_and_measured_topic(tmp_path):
     out = tmp_path / 'paper'
     done = run_tool('tire_force_make_bag', out, '--scenario', 'paper', '--storage', 'mcap',
                     '--rate', '20', '--duration', '3', '--wheels', 'left,right',
-                    '--namespace', '/rig/', '--no-velocity', '--measured', 'modified_dugoff')
+                    '--namespace', '/rig', '--no-velocity', '--measured', 'modified_dugoff')
     assert done.returncode == 0, done.stderr
     # 60 samples x 2 wheels x (load, slip, measured_force) = 360 messages.
     assert '360 messages' in done.stdout
@@ -39,7 +45,6 @@ def test_paper_bag_in_mcap_with_namespace_and_measured_topic(tmp_path):
     (['--wheels', 'a,b,c'], 'the drive scenario has 4 wheels'),
     (['--noise', '5'], 'give --measured MODEL'),
     (['--duration', '0.01'], 'need 2+'),
-    (['--wheels', 'a,a,b,c'], 'distinct wheel names'),
 ])
 def test_bad_options(tmp_path, capsys, args, needle):
     assert make_bag.main([str(tmp_path / 'out'), *args]) == 1
@@ -86,6 +91,60 @@ def test_numeric_options_are_checked_at_parse_time(tmp_path, capsys, tool, optio
     err = usage_error(tool, argv, capsys)
     assert err.startswith(f'{tool}: error: argument {option}: ') and repr(value) in err
     assert list(tmp_path.iterdir()) == []
+
+
+# Names that would make invalid ROS topic (or node) names, per tool and option.
+BAD_NAMES = {
+    'tire_force_make_bag': [
+        ('--namespace', 'bad ns'), ('--namespace', '/a//b'), ('--namespace', '/a/'),
+        ('--namespace', '1ns'), ('--namespace', '/car/2b'), ('--namespace', 'a-b'),
+        ('--namespace', '/é'), ('--namespace', '~/a'), ('--wheels', '1x,y z'),
+        ('--wheels', 'left,y z'), ('--wheels', 'a/b'), ('--wheels', '_a'),
+        ('--wheels', 'a,a,b,c'), ('--wheels', ',')],
+    'tire_force_replay': [('--namespace', 'bad ns'), ('--node-name', 'a/b'),
+                          ('--node-name', '1node'), ('--node-name', '')],
+    'tire_force_compare': [('--namespace', '/a/'), ('--wheels', 'x y')],
+}
+
+
+@pytest.mark.parametrize('tool, option, value', [
+    (tool, option, value) for tool, cases in BAD_NAMES.items() for option, value in cases])
+def test_names_are_checked_by_the_ros_rules(tmp_path, capsys, tool, option, value):
+    argv = [a.format(tmp=tmp_path) for a in POSITIONAL[tool]] + [f'{option}={value}']
+    err = usage_error(tool, argv, capsys)
+    assert err.startswith(f'{tool}: error: argument {option}: ') and repr(value) in err
+    assert list(tmp_path.iterdir()) == []
+
+
+NAMESPACES = ['', '/', 'car', '/car', '/car/front', '/_x', '/a__b', '/car1', 'bad ns', '/a//b',
+              '/a/', 'a/', '//a', '1ns', '/car/2b', 'a-b', '/é', '~/a', '/{x}', ' /car', '/car ']
+WHEELS = ['front_left', 'w', 'W9', 'a_b_', '_a', '1x', 'y z', 'a/b', 'fl-1', 'é', '']
+
+
+def accepts(function, text):
+    """Say whether ``function`` (a tool's or rclpy's name check) accepts ``text``."""
+    try:
+        function(text)
+    except (ValueError, argparse.ArgumentTypeError, NameValidationException):
+        return False
+    return True
+
+
+def test_the_name_rules_are_rcls_and_the_nodes():
+    for text in NAMESPACES:
+        # rcl wants an absolute namespace; the tools take 'car' for '/car', '' for '/'.
+        absolute = text if text.startswith('/') else '/' + text
+        assert accepts(topics.check_namespace, text) == accepts(validate_namespace, absolute), \
+            text
+    for wheel in WHEELS:
+        assert accepts(topics.check_wheel, wheel) == bool(WHEEL_NAME.fullmatch(wheel)), wheel
+        assert accepts(options.node_name, wheel) == accepts(validate_node_name, wheel), wheel
+    for text in NAMESPACES:
+        for wheel in WHEELS:
+            if accepts(topics.check_namespace, text) and accepts(topics.check_wheel, wheel):
+                for kind in topics.TOPIC_TYPES:
+                    validate_full_topic_name(topics.wheel_topic(
+                        topics.check_namespace(text), wheel, kind))
 
 
 def test_compare_takes_the_node_ranges_of_speed_and_load_timeout(tmp_path, capsys):

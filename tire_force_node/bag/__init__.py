@@ -4,7 +4,8 @@ Offline tools over rosbag2 bags: make synthetic bags, replay them through the no
 One job per module: ``topics`` (the node's topic names and types), ``errors`` (one-line
 errors and warnings), ``store`` (open, check and write bags), ``fast_decode`` (bulk numpy
 decoding of fixed-layout CDR), ``decode`` (topics to arrays with the shared conversion),
-``progress`` (progress bars), ``scenarios`` and ``make_bag`` (synthetic bags), ``samples``
+``progress`` (progress bars), ``options`` (command lines: option values and ROS names
+checked while parsing), ``scenarios`` and ``make_bag`` (synthetic bags), ``samples``
 (inputs paired as the node pairs them), ``metrics``, ``comparison``, ``report`` and
 ``compare`` (the offline comparison), ``replay`` (the only module that needs rclpy).
 """

@@ -19,7 +19,7 @@ from typing import Dict, List, Optional, Sequence, Tuple
 
 from tire_force_node.bag import comparison as comparing
 from tire_force_node.bag.errors import BagError, fail, interrupted, ToolError, warn
-from tire_force_node.bag.options import finite, ToolParser
+from tire_force_node.bag.options import finite, namespace, ToolParser, wheel_list
 from tire_force_node.bag.report import write_report
 from tire_force_node.bag.store import atomic_directory, check_output_dir
 from tire_force_node.models import make_model, MODEL_NAMES, TireModel
@@ -44,8 +44,9 @@ def parse_args(argv: Optional[Sequence[str]]) -> argparse.Namespace:
     parser.add_argument('--variant', action='append', default=[], metavar='LABEL=PARAMS',
                         help='also compare the model of a node parameter file (as written '
                         'by tire_force_fit); repeatable')
-    parser.add_argument('--namespace', default='', help='topic namespace (default: none)')
-    parser.add_argument('--wheels', default='',
+    parser.add_argument('--namespace', type=namespace, default='',
+                        help='topic namespace, e.g. /car (default: none)')
+    parser.add_argument('--wheels', type=wheel_list,
                         help='comma-separated wheels (default: every W with a W/slip topic)')
     # The node's own ranges (ros_parameters.SETTINGS): finite, >= 0.
     parser.add_argument('--speed', type=finite(0.0, 'm/s'),
@@ -105,12 +106,11 @@ def choose_models(args: argparse.Namespace) -> Tuple[Dict[str, TireModel], Optio
 def run(args: argparse.Namespace) -> Tuple[comparing.Comparison, List[Path]]:
     """Run the comparison described by ``args``; return it and the files written."""
     models, reference_model = choose_models(args)
-    wheels = [w.strip() for w in args.wheels.split(',') if w.strip()] or None
     out = args.out
     if out.exists() and out.is_dir() and not any(out.iterdir()):
         out.rmdir()  # an empty folder: nothing to keep
     check_output_dir(out, True, 'report.md', 'a comparison report')
-    bags = [comparing.load_bag(path, args.reference, args.namespace, wheels, args.speed,
+    bags = [comparing.load_bag(path, args.reference, args.namespace, args.wheels, args.speed,
                                args.load_timeout, not args.no_fast) for path in args.bags]
     result = comparing.evaluate(bags, models, args.reference, reference_model)
     for note in result.notes:

@@ -13,13 +13,13 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 import sys
-from typing import List, Optional, Sequence
+from typing import Optional, Sequence
 
 import numpy as np
 from tire_force_node import conversion
 from tire_force_node.bag import scenarios, topics
 from tire_force_node.bag.errors import fail, interrupted, ToolError
-from tire_force_node.bag.options import finite, integer, ToolParser
+from tire_force_node.bag.options import finite, integer, namespace, ToolParser, wheel_list
 from tire_force_node.bag.progress import progress
 from tire_force_node.bag.store import (atomic_directory, BagWriter, check_output_dir,
                                        MESSAGES, serialize, STORAGES)
@@ -98,11 +98,12 @@ def parse_args(argv: Optional[Sequence[str]]) -> argparse.Namespace:
                         help='length of the bag, s (default: paper 30, drive 20)')
     parser.add_argument('--seed', type=integer(0), default=0,
                         help='seed of the noise, >= 0 (default 0)')
-    parser.add_argument('--wheels', default=','.join(topics.DEFAULT_WHEELS),
+    parser.add_argument('--wheels', type=wheel_list, default=','.join(topics.DEFAULT_WHEELS),
                         help='comma-separated wheel names (default: %(default)s; the drive '
                         'scenario takes four: front left, front right, rear left, rear '
                         'right)')
-    parser.add_argument('--namespace', default='', help='topic namespace (default: none)')
+    parser.add_argument('--namespace', type=namespace, default='',
+                        help='topic namespace, e.g. /car (default: none)')
     parser.add_argument('--no-velocity', action='store_true',
                         help='leave out the W/velocity topics')
     parser.add_argument('--measured', metavar='MODEL', choices=MODEL_NAMES,
@@ -118,15 +119,13 @@ def parse_args(argv: Optional[Sequence[str]]) -> argparse.Namespace:
 
 def run(args: argparse.Namespace) -> int:
     """Make the bag described by ``args``; return the number of messages written."""
-    wheels: List[str] = [w.strip() for w in args.wheels.split(',') if w.strip()]
-    if not wheels or len(set(wheels)) != len(wheels):
-        raise ToolError(f'--wheels: need distinct wheel names, got {args.wheels!r}')
     duration = scenarios.DEFAULT_DURATION[args.scenario] if args.duration is None \
         else args.duration
     if args.noise > 0 and not args.measured:
         raise ToolError('--noise applies to the measured topic: give --measured MODEL')
     try:
-        series = scenarios.SCENARIOS[args.scenario](wheels, args.rate, duration, args.seed)
+        series = scenarios.SCENARIOS[args.scenario](args.wheels, args.rate, duration,
+                                                    args.seed)
     except ValueError as error:
         raise ToolError(f'--scenario {args.scenario}: {error}') from None
     check_output_dir(args.out, args.overwrite, 'metadata.yaml', 'a bag')

@@ -11,7 +11,9 @@ from __future__ import annotations
 
 import argparse
 import math
-from typing import Callable, NoReturn
+from typing import Callable, List, NoReturn
+
+from tire_force_node.bag import topics
 
 #: Exit code of a bad command line (argparse's).
 EXIT_USAGE = 2
@@ -59,3 +61,32 @@ def integer(minimum: int) -> Callable[[str], int]:
         return value
     parse.__name__ = 'integer'
     return parse
+
+
+def namespace(text: str) -> str:
+    """Return a ROS namespace as ``''`` or ``'/a/b'`` (see ``topics.check_namespace``)."""
+    try:
+        return topics.check_namespace(text)
+    except ValueError as error:
+        raise argparse.ArgumentTypeError(f'namespace {error}, got {text!r}') from None
+
+
+def node_name(text: str) -> str:
+    """Return a ROS node name: one token of letters, digits and '_', not starting with a digit."""
+    if not topics.NAME_TOKEN.fullmatch(text):
+        raise argparse.ArgumentTypeError("node name must be ASCII letters, digits and '_', "
+                                         f'not starting with a digit, got {text!r}')
+    return text
+
+
+def wheel_list(text: str) -> List[str]:
+    """Return the distinct wheel names of a comma-separated list (spaces around commas ok)."""
+    wheels = [wheel.strip() for wheel in text.split(',') if wheel.strip()]
+    try:
+        for wheel in wheels:
+            topics.check_wheel(wheel)
+    except ValueError as error:
+        raise argparse.ArgumentTypeError(f'{error}, got {text!r}') from None
+    if not wheels or len(set(wheels)) != len(wheels):
+        raise argparse.ArgumentTypeError(f'need distinct wheel names, got {text!r}')
+    return wheels

@@ -47,7 +47,7 @@ from rclpy.signals import SignalHandlerOptions
 from tire_force_node import conversion
 from tire_force_node.bag import topics
 from tire_force_node.bag.errors import BagError, fail, interrupted, ToolError, warn
-from tire_force_node.bag.options import finite, ToolParser
+from tire_force_node.bag.options import finite, namespace, node_name, ToolParser
 from tire_force_node.bag.progress import progress
 from tire_force_node.bag.store import (atomic_directory, BagReader, BagWriter,
                                        check_output_dir, deserialize, reading, serialize,
@@ -433,7 +433,6 @@ def _check_arguments(args: argparse.Namespace) -> None:
         raise ToolError('--attach talks to a running node: --params-file does not apply')
     if args.params_file is not None and not args.params_file.is_file():
         raise ToolError(f'{args.params_file}: no such parameter file')
-    args.namespace = topics.normalize_namespace(args.namespace)
 
 
 def run(args: argparse.Namespace) -> Stats:
@@ -569,9 +568,9 @@ def parse_args(argv: Optional[Sequence[str]]) -> argparse.Namespace:
                         "node's defaults)")
     parser.add_argument('--attach', action='store_true',
                         help='use an already running node instead of starting one')
-    parser.add_argument('--node-name', default='tire_force_node',
+    parser.add_argument('--node-name', type=node_name, default='tire_force_node',
                         help='name of the node (default tire_force_node)')
-    parser.add_argument('--namespace', default='',
+    parser.add_argument('--namespace', type=namespace, default='',
                         help="namespace of the node and of the bag's topics (default: none)")
     parser.add_argument('--rate', type=finite(0.0, ''), default=0.0,
                         help='pace: factor of the recorded timing (1.0 = as recorded); 0 '

@@ -9,6 +9,7 @@ synthetic ground truth ``/NS/W/measured_force`` (WrenchStamped).
 
 from __future__ import annotations
 
+import re
 from typing import Dict, Mapping, Sequence
 
 DEFAULT_WHEELS = ('front_left', 'front_right', 'rear_left', 'rear_right')
@@ -30,6 +31,52 @@ INPUTS = ('slip', 'load', 'velocity')
 
 #: The replay tool's record of the node's active model (std_msgs/String holding JSON).
 MODEL_RECORD_TOPIC = '/tire_force_replay/active_model'
+
+
+#: A name token of a ROS 2 topic (rcl's rules): ASCII letters, digits and underscores, not
+#: starting with a digit.
+NAME_TOKEN = re.compile(r'[A-Za-z_][A-Za-z0-9_]*')
+#: A wheel name: one token starting with a letter, as the node's ``wheels`` parameter
+#: requires (it also names the wheel's parameters).
+WHEEL_NAME = re.compile(r'[A-Za-z][A-Za-z0-9_]*')
+
+
+def _token_error(token: str) -> str:
+    """Return what is wrong with a non-empty name token, or ``''``."""
+    if not re.fullmatch(r'[A-Za-z0-9_]+', token):
+        return "must hold only ASCII letters, digits, '_' and '/'"
+    return '' if NAME_TOKEN.fullmatch(token) else f'token {token!r} starts with a digit'
+
+
+def check_namespace(namespace: str) -> str:
+    """
+    Return a namespace as ``''`` (the root) or ``'/a/b'``; raise ``ValueError`` if invalid.
+
+    The rules of a ROS 2 namespace (rcl's), except that the leading ``/`` may be left out
+    (``a/b`` is ``/a/b``, as for a node's namespace): tokens of letters, digits and
+    underscores not starting with a digit, no repeated or trailing ``/``.
+    """
+    body = namespace[1:] if namespace.startswith('/') else namespace
+    if not body:
+        return ''
+    if body.endswith('/'):
+        raise ValueError("must not end with '/'")
+    tokens = body.split('/')
+    if '' in tokens:
+        raise ValueError("must not contain repeated '/'")
+    for token in tokens:
+        problem = _token_error(token)
+        if problem:
+            raise ValueError(problem)
+    return '/' + body
+
+
+def check_wheel(wheel: str) -> str:
+    """Return ``wheel`` if it is a valid wheel name (``WHEEL_NAME``); raise ``ValueError``."""
+    if not WHEEL_NAME.fullmatch(wheel):
+        raise ValueError(f'wheel name {wheel!r} must be ASCII letters, digits and '
+                         "'_', starting with a letter")
+    return wheel
 
 
 def normalize_namespace(namespace: str) -> str:
