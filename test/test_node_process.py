@@ -93,11 +93,17 @@ def test_outputs_stamps_frames_and_remapping(car):
 
 def test_qos_of_the_topics(car):
     _, probe, _ = car
-    (out,) = [i for i in probe.node.get_publishers_info_by_topic('/car/front_left/force')
-              if i.node_name == 'tire_force_node']
+
+    def infos():
+        # An endpoint's node name comes with the graph information, which may arrive after
+        # the endpoint itself: wait for both.
+        return ([i for i in probe.node.get_publishers_info_by_topic('/car/front_left/force')
+                 if i.node_name == 'tire_force_node'],
+                [i for i in probe.node.get_subscriptions_info_by_topic('/car/front_left/slip')
+                 if i.node_name == 'tire_force_node'])
+    assert spin_until(probe.executor, lambda: all(infos()))
+    (out,), (sub,) = infos()
     assert out.qos_profile.reliability == ReliabilityPolicy.RELIABLE
-    (sub,) = [i for i in probe.node.get_subscriptions_info_by_topic('/car/front_left/slip')
-              if i.node_name == 'tire_force_node']
     assert sub.qos_profile.reliability == ReliabilityPolicy.BEST_EFFORT
 
 
