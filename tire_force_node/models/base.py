@@ -198,7 +198,7 @@ class TireModel:
         loaded = fz > 0.0
         inputs = Inputs(
             slip_ratio=np.maximum(kappa, MIN_SLIP_RATIO),
-            slip_angle=np.clip(alpha, -MAX_SLIP_ANGLE, MAX_SLIP_ANGLE),
+            slip_angle=np.minimum(np.maximum(alpha, -MAX_SLIP_ANGLE), MAX_SLIP_ANGLE),
             normal_load=np.where(loaded, fz, 1.0),
             speed=np.abs(u),
             camber=np.array(gamma, dtype=float),
@@ -229,10 +229,10 @@ def safe_divide(numerator: np.ndarray, denominator: np.ndarray,
     """
     Return numerator / denominator, and ``where_zero`` where the denominator is 0.
 
-    Divides only where the denominator is non-zero, so no numpy warning is raised.
+    Zero denominators are replaced by 1 before dividing, so no numpy warning is raised.
+    (Two ``where`` calls cost less than a masked ``np.divide`` on the node's small batches.)
     """
-    numerator, denominator = np.broadcast_arrays(np.asarray(numerator, dtype=float),
-                                                 np.asarray(denominator, dtype=float))
-    out = np.full(numerator.shape, where_zero, dtype=float)
-    np.divide(numerator, denominator, out=out, where=denominator != 0.0)
-    return out
+    denominator = np.asarray(denominator, dtype=float)
+    nonzero = denominator != 0.0
+    quotient = np.divide(numerator, np.where(nonzero, denominator, 1.0))
+    return np.where(nonzero, quotient, where_zero)

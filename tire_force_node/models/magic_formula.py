@@ -57,22 +57,23 @@ def magic_formula(x: Any, b: Any, c: Any, d: Any, e: Any, ops: Any = NUMPY_TRIG)
     return d * ops.sin(c * ops.atan(bx - e * (bx - ops.atan(bx))))
 
 
-def bakker_coefficients(output: str, load_kn: np.ndarray) -> Tuple[np.ndarray, ...]:
+def bakker_coefficients(output: str,
+                        load_kn: np.ndarray) -> Tuple[np.ndarray, float, np.ndarray, np.ndarray]:
     """
     Return (B, C, D, E) of the 1987 table for ``output`` ('fx', 'fy', 'mz') at Fz in kN.
 
-    B is per % slip for 'fx' and per degree for 'fy' and 'mz'; D is in N or N*m.
+    B is per % slip for 'fx' and per degree for 'fy' and 'mz'; D is in N or N*m; C is the
+    table's constant. The polynomials are in Horner form (fewer numpy calls per sample batch).
     """
     c, x1, x2, x3, x4, x5, x6, x7, x8 = BAKKER_1987[output]
     fz = np.minimum(load_kn, BAKKER_MAX_LOAD_KN)
-    d = x1 * fz * fz + x2 * fz
+    d = (x1 * fz + x2) * fz
     if output == 'fy':
         bcd = x3 * np.sin(x4 * np.arctan(x5 * fz))
     else:
-        bcd = (x3 * fz * fz + x4 * fz) * np.exp(-x5 * fz)
-    e = x6 * fz * fz + x7 * fz + x8
-    b = safe_divide(bcd, c * d)
-    return b, np.full_like(fz, c), d, e
+        bcd = (x3 * fz + x4) * fz * np.exp(-x5 * fz)
+    e = (x6 * fz + x7) * fz + x8
+    return safe_divide(bcd, c * d), c, d, e
 
 
 def _fixed_default(output: str, slip_scale: float) -> Dict[str, float]:
