@@ -11,15 +11,15 @@ from tire_force_node.models import make_model
 MODELS = ('dugoff', 'modified_dugoff', 'mf61')
 
 
-def comparison_of(slip_ratio, slip_angle, loads, wheels=('front_left',)):
-    """Return the comparison of MODELS against the Magic Formula on these samples per wheel."""
+def comparison_of(slip_ratio, slip_angle, loads, wheels=('front_left',), models=MODELS):
+    """Return the comparison of ``models`` with the Magic Formula on these samples per wheel."""
     count = len(loads)
     samples = {wheel: WheelSamples(wheel, np.arange(count) * 10_000_000,
                                    np.asarray(slip_ratio, float), np.asarray(slip_angle, float),
                                    np.zeros(count), np.asarray(loads, float),
                                    np.full(count, 15.0)) for wheel in wheels}
     bag = BagInputs(Path('bag'), list(wheels), samples)
-    return evaluate([bag], {name: make_model(name) for name in MODELS}, 'magic_formula',
+    return evaluate([bag], {name: make_model(name) for name in models}, 'magic_formula',
                     make_model('magic_formula'))
 
 
@@ -42,3 +42,57 @@ def test_load_bands_without_samples_are_left_out(monkeypatch):
     titles = [ax.get_title() for ax in figures[0].axes]
     assert titles == ['Fz 4000–4333 N (curves at 4000 N)', 'Fz 4667–5000 N (curves at 5000 N)'] * 2
     report.plt.close(figures[0])
+
+
+def gaps_between_tick_labels(ax, renderer):
+    """Return the horizontal gaps, px, between neighbouring x tick labels of ``ax``."""
+    boxes = sorted((label.get_window_extent(renderer) for label in ax.get_xticklabels()
+                    if label.get_visible() and label.get_text()), key=lambda box: box.x0)
+    return [right.x0 - left.x1 for left, right in zip(boxes, boxes[1:])]
+
+
+def test_slip_axis_tick_labels_never_touch(monkeypatch):
+    # Slip spans from 0.01 to 1 (kappa) and 0.007 to 0.7 rad (alpha), 7 of them evenly on a
+    # log scale (ratio 2.15, so the tick step takes each of its 1-2-2.5-5 sizes): every span
+    # gives tick labels at least 8 px apart in every panel (3 load bands).
+    figures = figures_of(monkeypatch)
+    for span in np.geomspace(0.01, 1.0, 7):
+        slip = np.linspace(-span, span / 3, 30)
+        comparison = comparison_of(slip, 0.7 * slip, np.repeat([2000.0, 4000.0, 6000.0], 10),
+                                   models=('dugoff',))
+        report.plot_force_vs_slip(comparison, {'dugoff': make_model('dugoff')}, Path('f.png'))
+        figure = figures.pop()
+        figure.canvas.draw()
+        renderer = figure.canvas.get_renderer()
+        for ax in figure.axes:
+            gaps = gaps_between_tick_labels(ax, renderer)
+            assert len(gaps) >= 2 and min(gaps) >= 8.0, (span, ax.get_xlabel(), gaps)
+        report.plt.close(figure)
+
+
+def legends_over_axes(figure):
+    """Return (legend, axes) pairs where a legend's box overlaps a plotting area."""
+    figure.canvas.draw()
+    renderer = figure.canvas.get_renderer()
+    legends = figure.legends + [ax.get_legend() for ax in figure.axes if ax.get_legend()]
+    return [(legend, ax) for legend in legends for ax in figure.axes
+            if legend.get_window_extent(renderer).overlaps(ax.get_window_extent(renderer))]
+
+
+def test_legends_cover_no_data(monkeypatch):
+    # A drive-like comparison: four wheels, a model switch; every figure has one legend,
+    # and it lies outside every plotting area.
+    wheels = ('front_left', 'front_right', 'rear_left', 'rear_right')
+    slip = np.linspace(-0.15, 0.05, 60)
+    comparison = comparison_of(slip, 0.5 * slip, np.linspace(1000.0, 7000.0, 60), wheels)
+    figures = figures_of(monkeypatch)
+    models = {name: make_model(name) for name in MODELS}
+    report.plot_force_vs_slip(comparison, models, Path('f.png'))
+    report.plot_time_series(comparison, Path('.'))
+    report.plot_errors(comparison, Path('e.png'))
+    assert len(figures) == 3
+    for figure in figures:
+        legends = figure.legends + [ax.get_legend() for ax in figure.axes if ax.get_legend()]
+        assert len(legends) == 1 and len(legends[0].get_texts()) >= len(MODELS)
+        assert legends_over_axes(figure) == [], figure.get_suptitle()
+        report.plt.close(figure)

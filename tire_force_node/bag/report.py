@@ -154,6 +154,19 @@ def metrics_json(comparison: Comparison) -> str:
     return json.dumps(_clean(document), indent=2, allow_nan=False) + '\n'
 
 
+def _legend_below(figure: 'plt.Figure', ax: 'plt.Axes') -> None:
+    """Put the legend of ``ax``'s lines below every plot, where it covers no data."""
+    handles, labels = ax.get_legend_handles_labels()
+    renderer = figure.canvas.get_renderer()
+    # One row if it fits the figure's width, else as many columns as do.
+    for columns in range(len(labels), 0, -1):
+        legend = figure.legend(handles, labels, loc='outside lower center', ncol=columns,
+                               fontsize=8, frameon=False)
+        if columns == 1 or legend.get_window_extent(renderer).width <= figure.bbox.width:
+            return
+        legend.remove()
+
+
 def load_bands(series: Sequence[WheelSeries]) -> List[np.ndarray]:
     """Return the band edges of the loads, N: equal shares of all samples, none empty."""
     loads = np.concatenate([s.samples.normal_load[s.has_reference] for s in series])
@@ -200,7 +213,7 @@ def plot_force_vs_slip(comparison: Comparison, models: Dict[str, TireModel],
             ax.set_ylabel(f'{force.upper()[0]}{force[1]} [N]')
             ax.set_title(f'Fz {low:.0f}–{high:.0f} N (curves at {load:.0f} N)', fontsize=9)
             ax.grid(True, alpha=0.3)
-    axes[0][0].legend(fontsize=7)
+    _legend_below(figure, axes[0][0])
     figure.suptitle('Force against slip per load band: samples and pure-slip curves')
     save_figure(figure, target)
     return target
@@ -245,7 +258,7 @@ def plot_time_series(comparison: Comparison, out: Path) -> List[Path]:
                                 va='bottom')
         axes[-1][0].set_xlabel('time [s]')
         axes[-1][1].set_xlabel('time [s]')
-        axes[0][1].legend(fontsize=7, ncol=2)
+        _legend_below(figure, axes[0][1])
         figure.suptitle(f'{names[number]}: forces per wheel (reference {comparison.reference})')
         save_figure(figure, target)
         written.append(target)
@@ -271,7 +284,7 @@ def plot_errors(comparison: Comparison, target: Path) -> Path:
                       f'[{_UNITS[force]}]')
         ax.set_ylabel('samples')
         ax.grid(True, alpha=0.3)
-    axes[0].legend(fontsize=8)
+    _legend_below(figure, axes[0])
     figure.suptitle('Error distributions, all wheels')
     save_figure(figure, target)
     return target
