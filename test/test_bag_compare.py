@@ -30,7 +30,11 @@ def hand_bag(path, samples=SAMPLES, wheel='front_left', storage='sqlite3', extra
 
 
 def speeds(samples=SAMPLES, default=15.0):
-    """Return the speed the node would use per sample: the last velocity sent, else 15."""
+    """
+    Return the speed the node would use per sample: the last velocity sent, else 15.
+
+    (The samples are 10 ms apart, far within velocity_timeout 0.5 s.)
+    """
     out, last = [], default
     for *_, u in samples:
         last = u if u is not None else last
@@ -260,7 +264,7 @@ def test_pairing_follows_the_nodes_rule():
     loads = _topic(load_stamps, normal_load=rng.uniform(1000, 5000, 40))
     velocities = _topic(velocity_stamps, speed=rng.uniform(5, 30, 20))
     samples = pair_inputs('w', slips, loads, velocities, load_timeout_s=0.1,
-                          default_speed=15.0)
+                          default_speed=15.0, velocity_timeout_s=0.1)
     # The node's own state machine, fed in stamp order (loads and speeds before slips).
     events = sorted([(s, 0, 'load', i) for i, s in enumerate(load_stamps)]
                     + [(s, 1, 'velocity', i) for i, s in enumerate(velocity_stamps)]
@@ -274,11 +278,80 @@ def test_pairing_follows_the_nodes_rule():
         else:
             fz = state.fresh_load(int(stamp), 0, NS // 10)
             if fz is not None:
-                expected.append((int(stamp), fz, state.speed_or(15.0)))
+                u = state.fresh_speed(int(stamp), 0, NS // 10)
+                expected.append((int(stamp), fz, 15.0 if u is None else u))
     assert len(samples) == len(expected) and samples.stale == 300 - len(expected) > 0
     assert np.array_equal(samples.stamp, [e[0] for e in expected])
     assert np.array_equal(samples.normal_load, [e[1] for e in expected])
     assert np.array_equal(samples.speed, [e[2] for e in expected])
+    # Both cases occur: velocity gaps longer than 0.1 s, and fresh velocities.
+    assert 0 < np.count_nonzero(samples.speed == 15.0) < len(samples)
+
+
+# Slips (with loads) at 0, 0.3, 0.5, 0.6 and 0.7 s; W/velocity only at 0 (20 m/s) and at
+# 0.7 s (30 m/s): a 0.7 s gap.
+GAP_ROWS = [(0, -0.1, 0.05, 4000.0, 20.0), (3, -0.2, 0.1, 5000.0, None),
+            (5, -0.05, 0.02, 4000.0, None), (6, -0.3, 0.0, 6000.0, None),
+            (7, -0.02, 0.01, 5000.0, 30.0)]
+# The speed the node uses per slip: the last velocity when at most the timeout older,
+# else its speed parameter 15 m/s. 0.5 s: the slip at 0.5 s is exactly 0.5 s after the
+# velocity at 0 (fresh), the one at 0.6 s is not. 0.25 s: only the slips at 0 and 0.7 s.
+GAP_SPEEDS = {0.5: [20.0, 20.0, 20.0, 15.0, 30.0], 0.25: [20.0, 15.0, 15.0, 15.0, 30.0]}
+
+
+def gap_bag(path, record=None):
+    """Write GAP_ROWS for front_left, with a model record ``record`` (dict) if given."""
+    rows = [(T0 + tenths * NS // 10, kappa, alpha, fz, u)
+            for tenths, kappa, alpha, fz, u in GAP_ROWS]
+    extra = [] if record is None else [
+        (topics.MODEL_RECORD_TOPIC, topics.STRING, T0, STRING_CLASS(data=json.dumps(
+            {'from_stamp_ns': T0, 'model': 'dugoff', 'parameters': {}, **record})))]
+    return write_messages(path, 'sqlite3', wheel_messages('front_left', rows) + extra)
+
+
+def gap_rmse(speeds):
+    """Return the RMSE of Dugoff's Fy against the Magic Formula's at ``speeds``, N."""
+    errors = [float(make_model('dugoff').forces(kappa, alpha, fz, u).fy
+                    - make_model('magic_formula').forces(kappa, alpha, fz, u).fy)
+              for (_, kappa, alpha, fz, _), u in zip(GAP_ROWS, speeds)]
+    return math.sqrt(sum(e * e for e in errors) / len(errors))
+
+
+def test_a_velocity_gap_longer_than_velocity_timeout_gives_the_speed_parameter(tmp_path,
+                                                                               capsys):
+    assert abs(gap_rmse(GAP_SPEEDS[0.5]) - gap_rmse(GAP_SPEEDS[0.25])) > 1.0
+    old_record = {'speed': 15.0, 'load_timeout': 0.1}  # made before velocity_timeout
+    plain, old = gap_bag(tmp_path / 'plain'), gap_bag(tmp_path / 'old', old_record)
+    new = gap_bag(tmp_path / 'new', {**old_record, 'velocity_timeout': 0.25})
+    cases = [(plain, [], 0.5),  # the node's default 0.5 s
+             (plain, ['--velocity-timeout', '0.25'], 0.25),
+             (old, [], 0.5), (old, ['--velocity-timeout', '0.25'], 0.25), (new, [], 0.25)]
+    for bag, options, timeout in cases:
+        code, _, err, metrics = run(tmp_path, capsys, bag, '--models', 'dugoff', *options)
+        assert code == 0 and err == '', err
+        assert row(metrics, 'all', 'dugoff', 'fy')['rmse'] == pytest.approx(
+            gap_rmse(GAP_SPEEDS[timeout]), rel=1e-12)
+    # The bag's record wins over the option, with a note.
+    code, _, err, metrics = run(tmp_path, capsys, new, '--models', 'dugoff',
+                                '--velocity-timeout', '0.5')
+    assert code == 0 and err.splitlines() == [
+        f'tire_force_compare: warning: {new}: --velocity-timeout 0.5 s not used: '
+        "the bag records the node's own velocity_timeout 0.25 s "
+        '(/tire_force_replay/active_model)']
+    assert row(metrics, 'all', 'dugoff', 'fy')['rmse'] == pytest.approx(
+        gap_rmse(GAP_SPEEDS[0.25]), rel=1e-12)
+
+
+def test_velocity_timeout_is_rounded_to_ns_as_the_node_rounds_it():
+    # 0.2999999999 s is 299_999_999.9 ns, 300 ms once rounded: the slip 0.3 s after the
+    # velocity keeps it (a float comparison would not); 0.2999999994 s rounds to 1 ns less.
+    stamps = [T0, T0 + 3 * NS // 10]
+    slips = _topic(stamps, slip_ratio=[0.0, 0.0], slip_angle=[0.0, 0.0], camber=[0.0, 0.0])
+    loads = _topic(stamps, normal_load=[4000.0, 4000.0])
+    velocities = _topic([T0], speed=[20.0])
+    for timeout, expected in ((0.2999999999, [20.0, 20.0]), (0.2999999994, [20.0, 15.0])):
+        samples = pair_inputs('w', slips, loads, velocities, 0.1, 15.0, timeout)
+        assert samples.speed.tolist() == expected
 
 
 def record_bag(path, speed_value, load_timeout=0.05):

@@ -44,6 +44,7 @@ def test_replay_with_a_model_switch_matches_the_library(tmp_path):
         ('magic_formula', T0), ('dugoff', T0 + NS)]
     assert records[1]['parameters'] == make_model('dugoff').parameters
     assert records[0]['speed'] == 15.0 and records[0]['load_timeout'] == 0.1
+    assert records[0]['velocity_timeout'] == 0.5
     # The library, sample by sample: Magic Formula before bag time 1 s, Dugoff from it on.
     for series in scenarios.drive(topics.DEFAULT_WHEELS, 50.0, 2.0, seed=3):
         got = outputs[series.wheel]
@@ -72,9 +73,10 @@ def test_replay_with_a_model_switch_matches_the_library(tmp_path):
 
 @pytest.fixture
 def attached_node(tmp_path):
-    """Run a one-wheel node (Dugoff, mu0 0.9) in namespace /car; stop it afterwards."""
+    """Run a one-wheel node (Dugoff, mu0 0.9, velocity_timeout 0.2 s) in /car; stop it after."""
     params = tmp_path / 'node.yaml'
     params.write_text('/**:\n  ros__parameters:\n    wheels: [front_left]\n'
+                      '    velocity_timeout: 0.2\n'
                       '    model: dugoff\n    dugoff:\n      mu0: 0.9\n')
     process = subprocess.Popen([str(BIN / 'tire_force_node'), '--ros-args', '-r',
                                 '__ns:=/car', '--params-file', str(params)],
@@ -92,14 +94,18 @@ def test_attached_node_with_rejected_and_stale_slips(tmp_path, attached_node):
     # Ten slips 50 ms apart; loads at 0-4 and 8-9 only. Slip 3 is NaN (rejected);
     # slip 7 (0.35 s) is 150 ms after the last load (0.20 s) > load_timeout 0.1 s: stale;
     # slips 5 (50 ms) and 6 (100 ms, the limit is inclusive) are answered.
+    # One W/velocity, 25 m/s at slip 0: slips 0-4 (up to 0.2 s later, inclusive) are
+    # answered at 25 m/s, later ones at the node's speed 15 m/s (velocity_timeout 0.2 s).
     step = NS // 20
     loads = [k for k in range(10) if k not in (5, 6, 7)]
     messages = []
     for k in range(10):
         stamp = T0 + k * step
         rows = wheel_messages('front_left', [(stamp, -0.05 * k, 0.01 * k, 3000.0 + 100 * k,
-                                              None)], namespace='car')
-        load_row, slip_row = rows
+                                              25.0 if k == 0 else None)], namespace='car')
+        load_row, slip_row = rows[0], rows[-1]
+        if k == 0:
+            messages.append(rows[1])
         if k in loads:
             messages.append(load_row)
         if k == 3:
@@ -114,13 +120,13 @@ def test_attached_node_with_rejected_and_stale_slips(tmp_path, attached_node):
         in done.stdout
     outputs, records = outputs_and_records(out, '/car')
     assert [r['model'] for r in records] == ['dugoff', 'modified_dugoff']
-    assert records[0]['parameters']['mu0'] == 0.9
+    assert records[0]['parameters']['mu0'] == 0.9 and records[0]['velocity_timeout'] == 0.2
     answered = [k for k in range(10) if k not in (3, 7)]
     assert np.array_equal(outputs['front_left'].stamp, [T0 + k * step for k in answered])
     for row, k in enumerate(answered):
         fz = 3000.0 + 100 * (k if k in loads else 4)  # slips 5, 6: the load of stamp 4
         model = make_model('dugoff', mu0=0.9) if k < 4 else make_model('modified_dugoff')
-        fx, fy, _ = model.forces(-0.05 * k, 0.01 * k, fz, 15.0)
+        fx, fy, _ = model.forces(-0.05 * k, 0.01 * k, fz, 25.0 if k <= 4 else 15.0)
         assert outputs['front_left'].values['fx'][row] == pytest.approx(float(fx), rel=1e-12)
         assert outputs['front_left'].values['fy'][row] == pytest.approx(float(fy), rel=1e-12)
     report = tmp_path / 'report'

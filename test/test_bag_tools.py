@@ -147,9 +147,9 @@ def test_the_name_rules_are_rcls_and_the_nodes():
                         topics.check_namespace(text), wheel, kind))
 
 
-def test_compare_takes_the_node_ranges_of_speed_and_load_timeout(tmp_path, capsys):
+def test_compare_takes_the_node_ranges_of_speed_and_timeouts(tmp_path, capsys):
     # The node accepts finite values >= its minimum (0) and nothing below it.
-    for name in ('speed', 'load_timeout'):
+    for name in ('speed', 'load_timeout', 'velocity_timeout'):
         option, minimum = '--' + name.replace('_', '-'), SETTINGS[name].minimum
         args = compare.parse_args(['bag', '--out', 'out', option, repr(minimum)])
         assert getattr(args, name) == minimum

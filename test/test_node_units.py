@@ -182,11 +182,11 @@ def test_fresh_load_by_arrival_when_a_stamp_is_zero():
     assert inputs.fresh_load(0, 5 * NS + 80_000_000, NS // 10) == 4000.0
 
 
-def test_speed_defaults_until_received():
+def test_speed_is_none_until_received_and_kept_as_received():
     inputs = WheelInputs()
-    assert inputs.speed_or(15.0) == 15.0
+    assert inputs.fresh_speed(1, 1, NS // 2) is None  # the node uses its speed parameter
     inputs.set_speed(1, 1, -20.0)
-    assert inputs.speed_or(15.0) == -20.0
+    assert inputs.fresh_speed(1, 1, NS // 2) == -20.0  # a negative speed is not changed here
 
 
 def test_fresh_speed_by_stamps_and_by_arrival():

@@ -64,11 +64,3 @@ class WheelInputs:
         if speed is None or age_ns(slip_stamp_ns, slip_arrival_ns, speed) > timeout_ns:
             return None
         return speed.value
-
-    def speed_or(self, default: float) -> float:
-        """
-        Return the latest received speed, or ``default`` (m/s) until one arrived.
-
-        No timeout: the pairing of recorded bags (``tire_force_node.bag.samples``) by stamp.
-        """
-        return default if self.speed is None else self.speed.value

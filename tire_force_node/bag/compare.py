@@ -58,6 +58,10 @@ def parse_args(argv: Optional[Sequence[str]]) -> argparse.Namespace:
                         help="the node's load_timeout, s (default "
                         f'{comparing.DEFAULT_LOAD_TIMEOUT:g}); a replayed bag records the '
                         "node's own, used instead as for --speed")
+    parser.add_argument('--velocity-timeout', type=finite(0.0, 's'),
+                        help="the node's velocity_timeout, s: an older W/velocity gives "
+                        f'the --speed (default {comparing.DEFAULT_VELOCITY_TIMEOUT:g}); a '
+                        "replayed bag records the node's own, used instead as for --speed")
     parser.add_argument('--no-fast', action='store_true',
                         help='decode every message with the generic deserializer')
     return parser.parse_args(argv)
@@ -111,7 +115,8 @@ def run(args: argparse.Namespace) -> Tuple[comparing.Comparison, List[Path]]:
         out.rmdir()  # an empty folder: nothing to keep
     check_output_dir(out, True, 'report.md', 'a comparison report')
     bags = [comparing.load_bag(path, args.reference, args.namespace, args.wheels, args.speed,
-                               args.load_timeout, not args.no_fast) for path in args.bags]
+                               args.load_timeout, not args.no_fast, args.velocity_timeout)
+            for path in args.bags]
     result = comparing.evaluate(bags, models, args.reference, reference_model)
     for note in result.notes:
         warn(TOOL, note)

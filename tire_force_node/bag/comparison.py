@@ -30,9 +30,11 @@ from tire_force_node.models import ForceResult, make_model, MODEL_NAMES, TireMod
 
 MEASURED = 'measured'
 RECORDED = 'recorded'
-#: The node's defaults of its ``speed`` (m/s) and ``load_timeout`` (s) parameters.
+#: The node's defaults of its ``speed`` (m/s), ``load_timeout`` and ``velocity_timeout``
+#: (s) parameters.
 DEFAULT_SPEED = 15.0
 DEFAULT_LOAD_TIMEOUT = 0.1
+DEFAULT_VELOCITY_TIMEOUT = 0.5
 #: Columns of a force topic, in conversion.wrench_from_msg order.
 FORCE_COLUMNS = ('fx', 'fy', 'fz', 'mz')
 
@@ -46,6 +48,8 @@ class ModelRecord:
     parameters: Mapping[str, Any]
     speed: Optional[float] = None
     load_timeout: Optional[float] = None
+    #: None in a record made before the node had the parameter.
+    velocity_timeout: Optional[float] = None
 
     def build(self) -> TireModel:
         """Return the model with the node's parameter values."""
@@ -78,7 +82,8 @@ def parse_model_records(path: Path, messages: Sequence[bytes]) -> List[ModelReco
             item = json.loads(text)
             records.append(ModelRecord(int(item['from_stamp_ns']), str(item['model']),
                                        dict(item.get('parameters', {})),
-                                       _setting(item, 'speed'), _setting(item, 'load_timeout')))
+                                       _setting(item, 'speed'), _setting(item, 'load_timeout'),
+                                       _setting(item, 'velocity_timeout')))
         except (ValueError, KeyError, TypeError) as error:
             raise BagError(path, f'bad model record {text[:80]!r}: {error}',
                            topics.MODEL_RECORD_TOPIC) from None
@@ -86,7 +91,7 @@ def parse_model_records(path: Path, messages: Sequence[bytes]) -> List[ModelReco
 
 
 def _setting(item: Mapping[str, Any], name: str) -> Optional[float]:
-    """Return a model record's ``speed`` or ``load_timeout`` (None if absent); check it."""
+    """Return a model record's ``speed`` or a timeout (None if absent); check it."""
     value = item.get(name)
     if value is None:
         return None
@@ -110,14 +115,17 @@ def _node_setting(path: Path, name: str, given: Optional[float], recorded: Optio
 
 def load_bag(path: Path, reference: str, namespace: str = '',
              wheels: Optional[Sequence[str]] = None, speed: Optional[float] = None,
-             load_timeout: Optional[float] = None, fast: bool = True) -> BagInputs:
+             load_timeout: Optional[float] = None, fast: bool = True,
+             velocity_timeout: Optional[float] = None) -> BagInputs:
     """
     Read one bag for the comparison; raise ``BagError`` naming the file and topic.
 
-    ``speed`` (m/s) and ``load_timeout`` (s) are the node's parameters used to pair the
-    inputs (None: the node's defaults). A bag's model record (made by the replay) gives
-    the node's own values, which take precedence: the pairing must follow what the node
-    did; a note in ``notes`` says when a given value is not used.
+    ``speed`` (m/s), ``load_timeout`` and ``velocity_timeout`` (s) are the node's
+    parameters used to pair the inputs (None: the node's defaults). A bag's model record
+    (made by the replay) gives the node's own values, which take precedence: the pairing
+    must follow what the node did; a note in ``notes`` says when a given value is not
+    used. A record older than the node's ``velocity_timeout`` has none: it is paired as a
+    bag without a record.
     """
     with BagReader(path) as bag:
         found = topics.wheels_in(list(bag.topics), namespace)
@@ -146,11 +154,15 @@ def load_bag(path: Path, reference: str, namespace: str = '',
                           inputs.notes)
     load_timeout = _node_setting(path, 'load_timeout', load_timeout, first.load_timeout,
                                  DEFAULT_LOAD_TIMEOUT, 's', inputs.notes)
+    velocity_timeout = _node_setting(path, 'velocity_timeout', velocity_timeout,
+                                     first.velocity_timeout, DEFAULT_VELOCITY_TIMEOUT, 's',
+                                     inputs.notes)
     for wheel in chosen:
         def topic(kind: str) -> Optional[TopicData]:
             return data.get(topics.wheel_topic(namespace, wheel, kind))
         inputs.samples[wheel] = pair_inputs(wheel, topic('slip'), topic('load'),
-                                            topic('velocity'), load_timeout, speed)
+                                            topic('velocity'), load_timeout, speed,
+                                            velocity_timeout)
         source = {MEASURED: 'measured_force', RECORDED: 'force'}.get(reference)
         if source:
             inputs.reference[wheel] = (match_stamps(inputs.samples[wheel], topic(source)),

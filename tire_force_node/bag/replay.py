@@ -339,11 +339,12 @@ class Player:
 
 
 def record_message(model: str, parameters: Dict[str, Any], speed: float,
-                   load_timeout: float, from_stamp: int) -> bytes:
+                   load_timeout: float, velocity_timeout: float, from_stamp: int) -> bytes:
     """Return the CDR bytes of an active-model record (std_msgs/String of JSON)."""
     text = json.dumps({'from_stamp_ns': int(from_stamp), 'model': model,
                        'parameters': parameters, 'speed': speed,
-                       'load_timeout': load_timeout}, sort_keys=True)
+                       'load_timeout': load_timeout, 'velocity_timeout': velocity_timeout},
+                      sort_keys=True)
     return serialize(STRING_CLASS(data=text))
 
 
@@ -452,8 +453,8 @@ def run(args: argparse.Namespace) -> Stats:
             player = Player(context, args.node_name, namespace)
             player.wait_for(player.services_ready, args.discovery_timeout,
                             'parameter services', node)
-            settings = player.get(['wheels', 'model', 'speed', 'load_timeout'],
-                                  args.timeout)
+            settings = player.get(['wheels', 'model', 'speed', 'load_timeout',
+                                   'velocity_timeout'], args.timeout)
             wheels = list(settings['wheels'])
             groups = read_inputs(bag, namespace, wheels)
             kinds = [k for k in topics.INPUTS if any(
@@ -507,7 +508,8 @@ def _play(args: argparse.Namespace, player: Player, node: Optional[NodeProcess],
         def record(from_stamp: int, log_time: int) -> None:
             parameters = player.model_parameters(model, args.timeout)
             writer.write(topics.MODEL_RECORD_TOPIC, log_time, record_message(
-                model, parameters, settings['speed'], settings['load_timeout'], from_stamp))
+                model, parameters, settings['speed'], settings['load_timeout'],
+                settings['velocity_timeout'], from_stamp))
 
         replay = Replay(args, player, writer, stats)
         record(first, groups[0].inputs[0].log_time)

@@ -1,15 +1,18 @@
 """
 Model inputs from a bag, paired the way the node pairs them.
 
-The node answers each slip message with its wheel's latest load and latest speed, and
-stays silent when that load is more than ``load_timeout`` from the slip by header stamps
+The node answers each slip message with its wheel's latest load and latest speed, stays
+silent when that load is more than ``load_timeout`` from the slip by header stamps, and
+uses its ``speed`` parameter when that speed is more than ``velocity_timeout`` from it
 (``tire_force_node.wheel_inputs``). Replayed in stamp order, the latest load and speed
 received before a slip are the last ones stamped at or before it, so offline:
 
 * load: the last ``W/load`` stamped at or before the slip; none, or one more than
   ``load_timeout`` older, makes the slip stale (counted, no sample);
-* speed: the last ``W/velocity`` stamped at or before the slip, else the node's ``speed``
-  parameter.
+* speed: the last ``W/velocity`` stamped at or before the slip and at most
+  ``velocity_timeout`` older, else the node's ``speed`` parameter.
+
+Both timeouts are rounded to whole ns as the node rounds them.
 
 (The node falls back to arrival times for zero stamps; a bag of zero stamps is paired by
 stamp here all the same.)
@@ -57,22 +60,33 @@ def latest_at_or_before(stamps: np.ndarray, when: np.ndarray) -> np.ndarray:
 
 def pair_inputs(wheel: str, slip: TopicData, load: TopicData,
                 velocity: Optional[TopicData], load_timeout_s: float,
-                default_speed: float) -> WheelSamples:
-    """Return the samples of ``wheel``: each slip with its load and speed (see module)."""
-    timeout_ns = int(round(load_timeout_s * NS_PER_S))  # as the node rounds it
+                default_speed: float, velocity_timeout_s: float) -> WheelSamples:
+    """
+    Return the samples of ``wheel``: each slip with its load and speed (see module).
+
+    ``load_timeout_s`` and ``velocity_timeout_s`` (s) and ``default_speed`` (m/s) are the
+    node's parameters ``load_timeout``, ``velocity_timeout`` and ``speed``.
+    """
     which = latest_at_or_before(load.stamp, slip.stamp)
     fresh = which >= 0
-    fresh[fresh] = slip.stamp[fresh] - load.stamp[which[fresh]] <= timeout_ns
+    fresh[fresh] = slip.stamp[fresh] - load.stamp[which[fresh]] <= _ns(load_timeout_s)
     stamp = slip.stamp[fresh]
     speed = np.full(stamp.size, float(default_speed))
     if velocity is not None and len(velocity):
         latest = latest_at_or_before(velocity.stamp, stamp)
         known = latest >= 0
+        known[known] = (stamp[known] - velocity.stamp[latest[known]]
+                        <= _ns(velocity_timeout_s))
         speed[known] = velocity.values['speed'][latest[known]]
     return WheelSamples(
         wheel, stamp, slip.values['slip_ratio'][fresh], slip.values['slip_angle'][fresh],
         slip.values['camber'][fresh], load.values['normal_load'][which[fresh]], speed,
         stale=int(np.count_nonzero(~fresh)))
+
+
+def _ns(timeout_s: float) -> int:
+    """Return a timeout in s as whole ns, rounded as the node rounds it."""
+    return int(round(timeout_s * NS_PER_S))
 
 
 def match_stamps(samples: WheelSamples, other: TopicData) -> np.ndarray:

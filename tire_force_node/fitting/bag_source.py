@@ -21,23 +21,27 @@ from tire_force_node.fitting.data import FitData, FitDataError, INPUTS, make_fit
 #: Fallbacks of the node's parameters used to pair inputs when a bag does not record them.
 DEFAULT_SPEED = 15.0
 DEFAULT_LOAD_TIMEOUT = 0.1
+DEFAULT_VELOCITY_TIMEOUT = 0.5
 
 
 def read_bags(paths: Sequence[str], namespace: str = '',
               wheels: Optional[Sequence[str]] = None, speed: float = DEFAULT_SPEED,
-              load_timeout: float = DEFAULT_LOAD_TIMEOUT) -> FitData:
+              load_timeout: float = DEFAULT_LOAD_TIMEOUT,
+              velocity_timeout: float = DEFAULT_VELOCITY_TIMEOUT) -> FitData:
     """
     Return the samples and measured forces of ``wheels`` (default: all found) in the bags.
 
-    ``speed`` (m/s) stands in for a missing ``W/velocity`` and ``load_timeout`` (s) makes a
-    slip without a fresh load stale, as the node's parameters of those names. Raises
+    ``speed`` (m/s) stands in for a missing ``W/velocity`` or one more than
+    ``velocity_timeout`` (s) older than the slip, and ``load_timeout`` (s) makes a slip
+    without a fresh load stale, as the node's parameters of those names. Raises
     ``tire_force_node.bag.errors.BagError`` naming the file and topic, or ``FitDataError``.
     """
     columns: Dict[str, List[np.ndarray]] = {name: [] for name in INPUTS + ('fx', 'fy')}
     stale = unmatched = 0
     used_wheels: List[str] = []
     for path in paths:
-        bag = load_bag(Path(path), MEASURED, namespace, wheels, speed, load_timeout)
+        bag = load_bag(Path(path), MEASURED, namespace, wheels, speed, load_timeout,
+                       velocity_timeout=velocity_timeout)
         for wheel in bag.wheels:
             samples = bag.samples[wheel]
             index, measured = bag.reference[wheel]
