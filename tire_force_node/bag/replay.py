@@ -596,6 +596,11 @@ def parse_args(argv: Optional[Sequence[str]]) -> argparse.Namespace:
 def main(argv: Optional[Sequence[str]] = None) -> int:
     """Run the tool; return the process exit code."""
     args = parse_args(argv)
+    # The node answers a slip with the latest load it has received. Fast DDS publishes
+    # asynchronously by default, so a wheel's load and slip of one stamp, on two topics,
+    # could arrive in either order and the slip get the previous load (seen about once in
+    # 8000 slips). Synchronous publishing delivers the load before the slip is written.
+    os.environ.setdefault('RMW_FASTRTPS_PUBLICATION_MODE', 'SYNCHRONOUS')
     if 'ROS_DOMAIN_ID' not in os.environ:
         warn(TOOL, 'ROS_DOMAIN_ID is not set: using domain 0, shared with other ROS users')
     try:
