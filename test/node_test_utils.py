@@ -1,5 +1,6 @@
 """Helpers of the node tests: input messages, a probe node, bounded spinning, cleanup."""
 
+import contextlib
 import math
 import os
 from pathlib import Path
@@ -12,6 +13,7 @@ from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import TwistStamped, Vector3Stamped, WrenchStamped
 from rcl_interfaces.msg import Parameter as ParameterMsg
 from rcl_interfaces.srv import GetParameters, SetParameters, SetParametersAtomically
+import rclpy
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 from rclpy.qos import QoSProfile, ReliabilityPolicy
@@ -199,6 +201,17 @@ def start_node(log_path, *ros_args, env=None):
     with open(log_path, 'w') as log:
         return subprocess.Popen(command, stdout=log, stderr=subprocess.STDOUT, text=True,
                                 env=env or dict(os.environ))
+
+
+@contextlib.contextmanager
+def ros_context():
+    """Yield an initialized rclpy context of its own; shut it down afterwards."""
+    ctx = rclpy.Context()
+    rclpy.init(context=ctx)
+    try:
+        yield ctx
+    finally:
+        rclpy.try_shutdown(context=ctx)
 
 
 def stop_process(process, sig=signal.SIGINT, timeout_s=10.0):

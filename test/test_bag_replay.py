@@ -9,6 +9,7 @@ import time
 
 from bag_test_utils import BIN, make_drive_bag, NS, run_tool, slip, T0, wheel_messages, \
     write_messages
+from node_test_utils import stop_process
 import numpy as np
 import pytest
 from tire_force_node.bag import decode, scenarios, topics
@@ -82,12 +83,7 @@ def attached_node(tmp_path):
                                 '__ns:=/car', '--params-file', str(params)],
                                stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     yield process
-    process.send_signal(signal.SIGINT)
-    try:
-        process.wait(timeout=10)
-    except subprocess.TimeoutExpired:
-        process.kill()
-        process.wait()
+    stop_process(process)
 
 
 def test_attached_node_with_rejected_and_stale_slips(tmp_path, attached_node):

@@ -1,8 +1,8 @@
 """The params YAML tire_force_fit writes, loaded unchanged by a real tire_force_node process."""
 
-from node_test_utils import NS, Probe, start_node, stop_process, WHEELS, wrench_tuple
+from node_test_utils import (NS, Probe, ros_context, start_node, stop_process, WHEELS,
+                             wrench_tuple)
 import pytest
-import rclpy
 from rclpy.executors import SingleThreadedExecutor
 from tire_force_node.fitting import cli
 from tire_force_node.param_file import model_from_params_file
@@ -15,10 +15,8 @@ FIT_ARGS = ['--model', 'modified_dugoff', '--reference', 'magic_formula', '--swe
 
 @pytest.fixture()
 def context():
-    ctx = rclpy.Context()
-    rclpy.init(context=ctx)
-    yield ctx
-    rclpy.try_shutdown(context=ctx)
+    with ros_context() as ctx:
+        yield ctx
 
 
 def test_fitted_yaml_is_the_node_parameters_and_outputs(context, tmp_path):

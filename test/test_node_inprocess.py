@@ -10,8 +10,8 @@ import itertools
 import math
 
 from diagnostic_msgs.msg import DiagnosticStatus
-from node_test_utils import (all_finite, load_msg, NS, Probe, slip_msg, spin_for, spin_until,
-                             velocity_msg, WHEELS, wrench_tuple)
+from node_test_utils import (all_finite, load_msg, NS, Probe, ros_context, slip_msg, spin_for,
+                             spin_until, velocity_msg, WHEELS, wrench_tuple)
 import numpy as np
 import pytest
 import rclpy
@@ -49,10 +49,8 @@ def assert_output(msg, forces, fz, stamp, frame):
 
 @pytest.fixture(scope='module')
 def context():
-    ctx = rclpy.Context()
-    rclpy.init(context=ctx)
-    yield ctx
-    rclpy.try_shutdown(context=ctx)
+    with ros_context() as ctx:
+        yield ctx
 
 
 @pytest.fixture(scope='module')

@@ -9,8 +9,8 @@ import signal
 import subprocess
 import time
 
-from node_test_utils import (CONFIG, DISCOVERY_S, EXECUTABLE, NS, Probe, spin_until,
-                             start_node, stop_process, WHEELS, wrench_tuple)
+from node_test_utils import (CONFIG, DISCOVERY_S, EXECUTABLE, NS, Probe, ros_context,
+                             spin_until, start_node, stop_process, WHEELS, wrench_tuple)
 import pytest
 import rclpy
 from rclpy.executors import SingleThreadedExecutor
@@ -31,10 +31,8 @@ STOP_WITHIN_S = 2.0
 
 @pytest.fixture(scope='module')
 def context():
-    ctx = rclpy.Context()
-    rclpy.init(context=ctx)
-    yield ctx
-    rclpy.try_shutdown(context=ctx)
+    with ros_context() as ctx:
+        yield ctx
 
 
 @pytest.fixture(scope='module')
