@@ -51,16 +51,18 @@ class WheelInputs:
 
     def fresh_load(self, slip_stamp_ns: int, slip_arrival_ns: int,
                    timeout_ns: int) -> Optional[float]:
-        """Return the latest load if it is fresh for this slip sample, else ``None``."""
-        load = self.load
-        if load is None or age_ns(slip_stamp_ns, slip_arrival_ns, load) > timeout_ns:
-            return None
-        return load.value
+        """Return the latest load (N) if it is fresh for this slip sample, else ``None``."""
+        return _fresh(self.load, slip_stamp_ns, slip_arrival_ns, timeout_ns)
 
     def fresh_speed(self, slip_stamp_ns: int, slip_arrival_ns: int,
                     timeout_ns: int) -> Optional[float]:
         """Return the latest speed (m/s) if it is fresh for this slip sample, else ``None``."""
-        speed = self.speed
-        if speed is None or age_ns(slip_stamp_ns, slip_arrival_ns, speed) > timeout_ns:
-            return None
-        return speed.value
+        return _fresh(self.speed, slip_stamp_ns, slip_arrival_ns, timeout_ns)
+
+
+def _fresh(sample: Optional[Sample], slip_stamp_ns: int, slip_arrival_ns: int,
+           timeout_ns: int) -> Optional[float]:
+    """Return the value of ``sample`` if it is within ``timeout_ns`` of the slip, else None."""
+    if sample is None or age_ns(slip_stamp_ns, slip_arrival_ns, sample) > timeout_ns:
+        return None
+    return sample.value
