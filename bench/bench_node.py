@@ -5,16 +5,20 @@ Main run: a publisher process sends slip and load to 4 wheels at RATE Hz each (d
 for DURATION s (default 60) to each of two targets, both running throughout:
 
 * the node, the installed console script ``tire_force_node`` (namespace /bench/node);
-* a bare relay (namespace /bench/relay) with the node's subscriptions, QoS and spin loop,
-  that on each slip publishes an empty ``WrenchStamped`` carrying the slip's header, on
-  each load nothing: no computation.
+* a bare relay (namespace /bench/relay) with the node's input subscriptions, QoS and spin
+  loop, that on each slip publishes an empty ``WrenchStamped`` carrying the slip's header,
+  on each load nothing: no computation. A plain rclpy node: its endpoints have rclpy's
+  default QoS event handlers;
+* the same relay without those event handlers (namespace /bench/lean_relay), as the node
+  creates its endpoints: node / lean relay is the cost of what the node computes.
 
-The traffic alternates between the targets in segments (relay, node, node, relay, ...), so
-a change of the machine's load during the run falls on both alike and the two never
-compete for the CPU. This process listens to both outputs (raw, reading only the stamp)
-and reports per target: messages lost, CPU of its process per slip message (user + system
-from /proc, over its segments only), and slip -> output latency (median, p99; the stamp is
-the send time on the system clock), and the node/relay ratios. Then the node alone gets
+The traffic alternates between the targets in segments (relay, node, lean relay, lean
+relay, node, relay, ...), so a change of the machine's load during the run falls on all
+alike and they never compete for the CPU. This process listens to every target's outputs
+(raw, reading only the stamp) and reports per target: messages lost, CPU of its process
+per slip message (user + system from /proc, over its segments only), and slip -> output
+latency (median, p99; the stamp is the send time on the system clock), and the ratios of
+the node to each relay. Then the node alone gets
 rising rates (SEARCH_DURATION s each) to find the highest rate per wheel without loss.
 
     .venv/bin/python bench/bench_node.py                      # the README figures
@@ -43,6 +47,7 @@ from typing import Dict, List, Optional, Sequence
 from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import Vector3Stamped, WrenchStamped
 import rclpy
+from rclpy.event_handler import PublisherEventCallbacks, SubscriptionEventCallbacks
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
@@ -50,15 +55,18 @@ from rclpy.signals import SignalHandlerOptions
 from tire_force_node.node import run
 
 WHEELS = ('front_left', 'front_right', 'rear_left', 'rear_right')
-NAMESPACES = {'node': '/bench/node', 'relay': '/bench/relay'}
+NAMESPACES = {'node': '/bench/node', 'relay': '/bench/relay',
+              'lean_relay': '/bench/lean_relay'}
 NODE_EXECUTABLE = Path(sys.executable).with_name('tire_force_node')
 #: Output history of node and relay during the benchmark: deep enough that a slow listener
 #: (this process) cannot push messages out of a reliable writer's history.
 OUTPUT_DEPTH = 1000
 RELIABLE = QoSProfile(depth=OUTPUT_DEPTH, reliability=ReliabilityPolicy.RELIABLE)
 CLOCK_TICKS = os.sysconf('SC_CLK_TCK')
-#: Order of the targets in every block of 4 segments (ABBA: linear drift cancels).
-BLOCK = ('relay', 'node', 'node', 'relay')
+#: Order of the targets in every block of segments (ABCCBA: linear drift cancels).
+BLOCK = ('relay', 'node', 'lean_relay', 'lean_relay', 'node', 'relay')
+TARGET_NAMES = {'node': 'tire_force_node', 'relay': 'bare relay',
+                'lean_relay': 'relay without QoS event handlers'}
 
 
 def cpu_seconds(pid: int) -> float:
@@ -72,18 +80,29 @@ def cpu_seconds(pid: int) -> float:
 class Relay(Node):
     """Bare relay: the node's subscriptions and QoS, an empty WrenchStamped per slip."""
 
-    def __init__(self, input_depth: int) -> None:
-        """Subscribe W/slip and W/load of every wheel (best effort); publish W/force."""
-        super().__init__('bench_relay', namespace=NAMESPACES['relay'])
+    def __init__(self, input_depth: int, lean: bool = False) -> None:
+        """
+        Subscribe W/slip and W/load of every wheel (best effort); publish W/force.
+
+        ``lean``: without rclpy's default QoS event handlers, like the node's endpoints.
+        """
+        super().__init__('bench_relay', namespace=NAMESPACES['lean_relay' if lean
+                                                             else 'relay'])
         inputs = qos_profile(input_depth)
+        events = ({'event_callbacks': SubscriptionEventCallbacks(use_default_callbacks=False)}
+                  if lean else {})
+        publisher_events = (
+            {'event_callbacks': PublisherEventCallbacks(use_default_callbacks=False)}
+            if lean else {})
         for wheel in WHEELS:
-            publisher = self.create_publisher(WrenchStamped, f'{wheel}/force', RELIABLE)
+            publisher = self.create_publisher(WrenchStamped, f'{wheel}/force', RELIABLE,
+                                              **publisher_events)
             self.create_subscription(WrenchStamped, f'{wheel}/load', lambda msg: None,
-                                     inputs)
+                                     inputs, **events)
             self.create_subscription(Vector3Stamped, f'{wheel}/slip',
                                      lambda msg, p=publisher: p.publish(
                                          WrenchStamped(header=msg.header)),
-                                     inputs)
+                                     inputs, **events)
 
 
 def qos_profile(input_depth: int) -> QoSProfile:
@@ -92,13 +111,13 @@ def qos_profile(input_depth: int) -> QoSProfile:
                       durability=DurabilityPolicy.VOLATILE, history=HistoryPolicy.KEEP_LAST)
 
 
-def run_relay(input_depth: int) -> int:
+def run_relay(input_depth: int, lean: bool) -> int:
     """Spin the relay with the node's spin_once loop until SIGINT or SIGTERM."""
     rclpy.init(signal_handler_options=SignalHandlerOptions.NO)
     stop: List[int] = []
     for sig in (signal.SIGINT, signal.SIGTERM):
         signal.signal(sig, lambda signum, _frame: stop.append(signum))
-    node = Relay(input_depth)
+    node = Relay(input_depth, lean)
     try:
         run(node, stop)
     finally:
@@ -245,9 +264,10 @@ def measure(rate: float, segments: Sequence[str], segment_s: float, model: str,
             [str(NODE_EXECUTABLE), '--ros-args', '-r', f'__ns:={NAMESPACES["node"]}', '-p',
              f'model:={model}', '-p', f'output_depth:={OUTPUT_DEPTH}', '-p',
              f'input_depth:={input_depth}', '--log-level', 'error'])
-    if 'relay' in targets:
-        processes['relay'] = subprocess.Popen(
-            [sys.executable, here, 'relay', '--input-depth', str(input_depth)])
+    for relay, lean in (('relay', []), ('lean_relay', ['--lean'])):
+        if relay in targets:
+            processes[relay] = subprocess.Popen(
+                [sys.executable, here, 'relay', '--input-depth', str(input_depth), *lean])
     context = rclpy.Context()
     rclpy.init(context=context)
     executor = SingleThreadedExecutor(context=context)
@@ -331,12 +351,13 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.strip().splitlines()[0])
     parser.add_argument('role', nargs='?', default='bench',
                         choices=('bench', 'relay', 'publish'))
+    parser.add_argument('--lean', action='store_true', help=argparse.SUPPRESS)
     parser.add_argument('--rate', type=float, default=200.0, help='Hz per wheel')
     parser.add_argument('--duration', type=float, default=60.0,
                         help='main run: seconds of traffic for each target')
     parser.add_argument('--blocks', type=int, default=2,
-                        help='main run: blocks of 4 segments (relay, node, node, relay); '
-                             '0 skips the main run')
+                        help='main run: blocks of 6 segments (relay, node, lean relay, lean '
+                             'relay, node, relay); 0 skips the main run')
     parser.add_argument('--model', default='magic_formula')
     parser.add_argument('--rates', type=float, nargs='*',
                         default=[100, 150, 200, 250, 300, 400, 500],
@@ -352,7 +373,7 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
     os.environ.setdefault('ROS_DOMAIN_ID', str(100 + os.getpid() % 100))
     if args.role == 'relay':
-        return run_relay(args.input_depth)
+        return run_relay(args.input_depth, args.lean)
     if args.role == 'publish':
         return run_publisher(args.rate, args.segments, args.segment_duration)
 
@@ -367,24 +388,27 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
 def main_run(args: argparse.Namespace) -> None:
     """Print the node vs relay table of the main run."""
     segments = list(BLOCK) * args.blocks
-    segment_s = args.duration / (len(segments) // 2)
+    segment_s = args.duration / (len(segments) // len(TARGET_NAMES))
     print(f'{len(WHEELS)} wheels x {args.rate:g} Hz x {args.duration:g} s per target '
           f'({len(segments)} segments of {segment_s:g} s), model {args.model}, input_depth '
           f'{args.input_depth}, ROS_DOMAIN_ID {os.environ["ROS_DOMAIN_ID"]}, load average '
           f'(1 min) {os.getloadavg()[0]:.2f}', flush=True)
     results = measure(args.rate, segments, segment_s, args.model, args.input_depth)
-    node, relay = figures(results['node']), figures(results['relay'])
+    f = {target: figures(result) for target, result in results.items()}
+    late = ', '.join(f'{TARGET_NAMES[t]} {r["late"]}' for t, r in results.items())
     print(f'\nslip messages sent to each: {results["node"]["sent"]}; publisher ticks late '
-          f'(> 1 period): node {results["node"]["late"]}, relay {results["relay"]["late"]}; '
-          f'node stale {results["node"]["stale"]}, rejected {results["node"]["rejected"]}\n')
+          f'(> 1 period): {late}; node stale {results["node"]["stale"]}, rejected '
+          f'{results["node"]["rejected"]}\n')
     print('| | lost | CPU per slip message [us] | latency median [ms] | latency p99 [ms] |')
     print('|---|---:|---:|---:|---:|')
-    for name, f in (('tire_force_node', node), ('bare relay', relay)):
-        print(f'| {name} | {f["lost"]} | {f["cpu_us"]:.0f} | {f["median_ms"]:.2f} | '
-              f'{f["p99_ms"]:.2f} |')
-    print(f'| node / relay | | {node["cpu_us"] / relay["cpu_us"]:.2f} | '
-          f'{node["median_ms"] / relay["median_ms"]:.2f} | '
-          f'{node["p99_ms"] / relay["p99_ms"]:.2f} |', flush=True)
+    for target, name in TARGET_NAMES.items():
+        print(f'| {name} | {f[target]["lost"]} | {f[target]["cpu_us"]:.0f} | '
+              f'{f[target]["median_ms"]:.2f} | {f[target]["p99_ms"]:.2f} |')
+    for baseline in ('relay', 'lean_relay'):
+        print(f'| node / {TARGET_NAMES[baseline]} | | '
+              + ' | '.join(f'{f["node"][key] / f[baseline][key]:.2f}'
+                           for key in ('cpu_us', 'median_ms', 'p99_ms')) + ' |')
+    print(flush=True)
     print(f'\nload average (1 min) at the end: {os.getloadavg()[0]:.2f}', flush=True)
 
 

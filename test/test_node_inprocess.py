@@ -6,10 +6,12 @@ SetParameters / SetParametersAtomically services, called by the probe node; expe
 come from the models library called directly.
 """
 
+import contextlib
 import itertools
 import math
 
 from diagnostic_msgs.msg import DiagnosticStatus
+from geometry_msgs.msg import WrenchStamped
 from node_test_utils import (all_finite, load_msg, NS, Probe, ros_context, slip_msg, spin_for,
                              spin_until, velocity_msg, WHEELS, wrench_tuple)
 import numpy as np
@@ -17,8 +19,11 @@ import pytest
 import rclpy
 from rclpy.exceptions import InvalidParameterTypeException, InvalidParameterValueException
 from rclpy.executors import SingleThreadedExecutor
+from rclpy.node import Node
 from rclpy.parameter import Parameter
+from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from rosgraph_msgs.msg import Clock
+from std_msgs.msg import Float64
 from tire_force_node.models import make_model, MAX_SLIP_ANGLE, MODEL_CLASSES, MODEL_NAMES
 from tire_force_node.models.base import Parameter as Spec, TireModel
 from tire_force_node.node import TireForceNode
@@ -407,6 +412,59 @@ def test_bad_inputs_are_counted_never_crash_never_nan(running):
     assert status.level == DiagnosticStatus.WARN, status.message
     assert int(values['rejected']) == after.rejected
     assert int(values['clamped']) == after.clamped and int(values['airborne']) == after.airborne
+
+
+def test_peers_that_cannot_talk_to_a_topic_are_reported_and_logged_once(running, capfd):
+    _, probe = running
+    with contextlib.ExitStack() as stack:
+        check_mismatched_peers_reported(probe, capfd, stack)
+
+
+def check_mismatched_peers_reported(probe, capfd, stack):
+    qos = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
+                     durability=DurabilityPolicy.TRANSIENT_LOCAL)
+    # Fast DDS refuses a second type on a topic within one participant: another context.
+    other_context = stack.enter_context(ros_context())
+    intruder = Node('intruder', context=other_context)
+    wrong_type = intruder.create_publisher(Float64, 'rear_right/load', 10)
+    durable = probe.node.create_subscription(WrenchStamped, 'rear_right/force',
+                                             lambda msg: None, qos)
+    expected_lines = [
+        '/rear_right/load: publisher /intruder has type std_msgs/msg/Float64, not '
+        'geometry_msgs/msg/WrenchStamped: no messages pass',
+        '/rear_right/force: subscription /probe has incompatible QoS (Volatile publisher and '
+        'transient local subscription): no messages pass']
+    try:
+        for _ in range(5):  # discovery first: until a report has both peers
+            statuses = next_report(probe)
+            if statuses['rear_right'][1]['mismatched_peers'] == '2':
+                break
+        for statuses in (statuses, next_report(probe)):  # and the report after it
+            status, values = statuses['rear_right']
+            assert values['mismatches'].split(' | ') == expected_lines
+            assert status.level == DiagnosticStatus.ERROR  # no input either
+            assert '; 2 mismatched peer(s): /rear_right/load: publisher /intruder' \
+                in status.message
+            assert statuses['front_left'][1]['mismatched_peers'] == '0'
+        log = capfd.readouterr().err
+        assert [log.count(line) for line in expected_lines] == [1, 1]  # once, not per report
+    finally:
+        intruder.destroy_publisher(wrong_type)
+        intruder.destroy_node()
+        probe.node.destroy_subscription(durable)
+    for _ in range(5):
+        if next_report(probe)['rear_right'][1]['mismatched_peers'] == '0':
+            break
+    else:
+        raise AssertionError('mismatched peers still reported after they left')
+
+
+def next_report(probe):
+    """Wait for the next diagnostics; return {wheel: (status, {key: value})}."""
+    probe.diagnostics.clear()
+    assert spin_until(probe.executor, lambda: probe.diagnostics, 5.0), 'no diagnostics'
+    return {s.hardware_id: (s, {kv.key: kv.value for kv in s.values})
+            for s in probe.diagnostics[0].status}
 
 
 def test_diagnostics_per_wheel_at_1_hz(running):

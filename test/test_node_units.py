@@ -248,6 +248,55 @@ def test_status_values():
     assert values['stale_velocity'] == '6' and values['speed_source'] == 'parameter speed'
 
 
+def test_mismatched_peers_make_a_running_wheel_warn_and_are_named():
+    running, before = WheelCounters(slip=100, load=100), WheelCounters()
+    lines = ('/fl/load: publisher /a has type std_msgs/msg/Float64, not x: no messages pass',
+             '/fl/force: subscription /b has incompatible QoS (y): no messages pass')
+    assert wheel_level(running, before, lines) == (
+        DiagnosticStatus.WARN, f'publishing forces; 2 mismatched peer(s): {lines[0]}')
+    level, text = wheel_level(before, before, lines[:1])
+    assert level == DiagnosticStatus.ERROR
+    assert text == f'no slip and no load input since start; 1 mismatched peer(s): {lines[0]}'
+    values = {kv.key: kv.value for kv in wheel_status('n: fl', 'fl', 'fl', 'dugoff', 's',
+                                                      running, before, 1.0, lines).values}
+    assert values['mismatched_peers'] == '2' and values['mismatches'] == ' | '.join(lines)
+
+
+def peer(topic_type='geometry_msgs/msg/WrenchStamped', **qos):
+    from rclpy.qos import QoSProfile
+    from rclpy.topic_endpoint_info import TopicEndpointInfo
+    return TopicEndpointInfo(node_name='other', node_namespace='/car', topic_type=topic_type,
+                             qos_profile=QoSProfile(depth=1, **qos))
+
+
+def test_endpoint_check_finds_wrong_types_and_incompatible_qos():
+    from rclpy.qos import DurabilityPolicy as D, QoSProfile, ReliabilityPolicy as R
+    from tire_force_node.endpoint_check import mismatches, OwnEndpoint
+    best_effort_in = OwnEndpoint('/fl/load', 'geometry_msgs/msg/WrenchStamped',
+                                 QoSProfile(depth=5, reliability=R.BEST_EFFORT), False)
+    # A best-effort subscription matches reliable and best-effort publishers of its type.
+    assert mismatches(best_effort_in, [peer(reliability=R.RELIABLE),
+                                       peer(reliability=R.BEST_EFFORT)]) == []
+    assert mismatches(best_effort_in, [peer('std_msgs/msg/Float64')]) == [
+        '/fl/load: publisher /car/other has type std_msgs/msg/Float64, not '
+        'geometry_msgs/msg/WrenchStamped: no messages pass']
+    reliable_in = OwnEndpoint('/fl/load', 'geometry_msgs/msg/WrenchStamped',
+                              QoSProfile(depth=5, reliability=R.RELIABLE), False)
+    assert mismatches(reliable_in, [peer(reliability=R.BEST_EFFORT)]) == [
+        '/fl/load: publisher /car/other has incompatible QoS (Best effort publisher and '
+        'reliable subscription): no messages pass']
+    # The node's output: the peers are subscriptions, the node is the publisher.
+    volatile_out = OwnEndpoint('/fl/force', 'geometry_msgs/msg/WrenchStamped',
+                               QoSProfile(depth=10, reliability=R.BEST_EFFORT,
+                                          durability=D.VOLATILE), True)
+    assert mismatches(volatile_out, [peer(reliability=R.RELIABLE,
+                                          durability=D.TRANSIENT_LOCAL)]) == [
+        '/fl/force: subscription /car/other has incompatible QoS (Best effort publisher and '
+        'reliable subscription; Volatile publisher and transient local subscription): '
+        'no messages pass']
+    assert mismatches(volatile_out, [peer(reliability=R.BEST_EFFORT)]) == []
+
+
 def test_throttle():
     throttle = Throttle(5.0)
     assert throttle.ready('a', 0.0) == (True, 0)
@@ -349,20 +398,6 @@ def test_share_directory_from_the_ament_index(monkeypatch, tmp_path):
     assert share.share_directory() == tmp_path / 'share' / 'tire_force_node'
 
 
-def test_fill_wrench_stamped_equals_build():
-    from builtin_interfaces.msg import Time
-    from geometry_msgs.msg import Vector3, Wrench, WrenchStamped
-    from std_msgs.msg import Header
-    from tire_force_node import conversion
-    classes = conversion.MessageClasses(time=Time, header=Header, vector3=Vector3,
-                                        wrench=Wrench, wrench_stamped=WrenchStamped)
-    reused = conversion.fill_wrench_stamped(WrenchStamped(), 1, 'old', 9.0, 9.0, 9.0, 9.0)
-    reused.wrench.torque.x = 5.0  # whatever a previous user left there
-    args = (7 * NS + 25, 'rear_left', -1200.5, 300.25, 4000.0, -12.0)
-    assert conversion.fill_wrench_stamped(reused, *args) == conversion.build_wrench_stamped(
-        classes, *args)
-
-
 def test_readme_documents_every_node_parameter():
     text = (ROOT / 'README.md').read_text()
     section = text[text.index('## The node'):]
@@ -388,7 +423,7 @@ def test_package_xml_names_every_package_the_launch_file_imports():
 
 
 NODE_MODULES = ('node', 'ros_parameters', 'batch', 'wheel_inputs', 'diagnostics',
-                'config_file', 'share', 'node_arguments')
+                'config_file', 'share', 'node_arguments', 'cdr', 'endpoint_check')
 
 
 def test_node_modules_define_nothing_unused():

@@ -13,6 +13,11 @@ Field mapping (all SI, ISO 8855 / REP 103 wheel frame):
 * ``W/load`` geometry_msgs/WrenchStamped: wrench.force.z = normal load Fz (N);
 * ``W/velocity`` geometry_msgs/TwistStamped: twist.linear.x = wheel-plane speed u (m/s);
 * ``W/force`` geometry_msgs/WrenchStamped: force = (Fx, Fy, Fz), torque = (0, 0, Mz).
+
+The node reads and writes the serialized bytes (``*_from_cdr``, :func:`wrench_stamped_cdr`,
+through :mod:`tire_force_node.cdr`) with the same mapping and the same checks as the
+message functions; the float64 fields after the header are, in order, vector (x, y, z),
+wrench (force x, y, z, torque x, y, z) and twist (linear x, y, z, angular x, y, z).
 """
 
 from __future__ import annotations
@@ -20,6 +25,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 import math
 from typing import Any, Tuple
+
+from tire_force_node import cdr
 
 NS_PER_S = 1_000_000_000
 
@@ -55,7 +62,10 @@ class SlipInput:
 
 def stamp_ns(header: Any) -> int:
     """Return a header's stamp in integer nanoseconds; raise ``InputError`` if negative."""
-    sec, nanosec = int(header.stamp.sec), int(header.stamp.nanosec)
+    return _stamp_ns(int(header.stamp.sec), int(header.stamp.nanosec))
+
+
+def _stamp_ns(sec: int, nanosec: int) -> int:
     if sec < 0 or not 0 <= nanosec < NS_PER_S:
         raise InputError(f'invalid header stamp {sec}.{nanosec:09d} (negative or out of range)')
     return sec * NS_PER_S + nanosec
@@ -90,6 +100,39 @@ def speed_from_msg(msg: Any) -> Tuple[int, float]:
     return stamp_ns(msg.header), _finite('speed (twist.linear.x)', msg.twist.linear.x)
 
 
+def _read_cdr(data: bytes, first: int, count: int) -> Tuple[int, Tuple[float, ...]]:
+    """Return (stamp ns, floats) of serialized stamped bytes; ``InputError`` if malformed."""
+    try:
+        sec, nanosec, floats = cdr.read_stamped(data, first, count)
+    except cdr.MalformedMessage as error:
+        raise InputError(f'malformed message: {error}') from None
+    return _stamp_ns(sec, nanosec), floats
+
+
+def slip_from_cdr(data: bytes) -> SlipInput:
+    """
+    Read serialized ``Vector3Stamped`` slip bytes as :func:`slip_from_msg` reads the message.
+
+    Raises ``InputError`` as it does, and ``cdr.UnsupportedEncoding`` for bytes that are
+    not plain CDR (deserialize those and use :func:`slip_from_msg`).
+    """
+    stamp, (x, y, z) = _read_cdr(data, 0, 3)
+    return SlipInput(stamp, _finite('slip ratio (vector.x)', x),
+                     _finite('slip angle (vector.y)', y), _finite('camber (vector.z)', z))
+
+
+def load_from_cdr(data: bytes) -> Tuple[int, float]:
+    """Read serialized ``WrenchStamped`` load bytes as :func:`load_from_msg` (see slip)."""
+    stamp, (fz,) = _read_cdr(data, 2, 1)
+    return stamp, _finite('normal load (wrench.force.z)', fz)
+
+
+def speed_from_cdr(data: bytes) -> Tuple[int, float]:
+    """Read serialized ``TwistStamped`` velocity bytes as :func:`speed_from_msg` (see slip)."""
+    stamp, (u,) = _read_cdr(data, 0, 1)
+    return stamp, _finite('speed (twist.linear.x)', u)
+
+
 def wrench_from_msg(msg: Any) -> Tuple[int, float, float, float, float]:
     """Read (stamp ns, Fx, Fy, Fz, Mz) from a force ``WrenchStamped`` (output or measured)."""
     f, t = msg.wrench.force, msg.wrench.torque
@@ -112,21 +155,15 @@ def build_wrench_stamped(classes: MessageClasses, stamp: int, frame_id: str, fx:
                               torque=classes.vector3(x=0.0, y=0.0, z=float(mz))))
 
 
-def fill_wrench_stamped(msg: Any, stamp: int, frame_id: str, fx: float, fy: float,
-                        fz: float, mz: float) -> Any:
-    """
-    Write a force output into an existing ``WrenchStamped`` and return it.
+_WRENCH_STAMPED = cdr.StampedWriter(6)
 
-    The same fields as :func:`build_wrench_stamped` (torque x and y are set to 0). The node
-    reuses one message per topic: publishing copies it, and building the six nested
-    messages anew costs more than the rest of a publish.
-    """
-    header, force, torque = msg.header, msg.wrench.force, msg.wrench.torque
-    header.stamp.sec, header.stamp.nanosec = stamp_fields(stamp)
-    header.frame_id = frame_id
-    force.x, force.y, force.z = float(fx), float(fy), float(fz)
-    torque.x, torque.y, torque.z = 0.0, 0.0, float(mz)
-    return msg
+
+def wrench_stamped_cdr(stamp: int, frame_id: str, fx: float, fy: float, fz: float,
+                       mz: float) -> bytes:
+    """Return the serialized bytes of the :func:`build_wrench_stamped` message (plain CDR)."""
+    sec, nanosec = stamp_fields(stamp)
+    return _WRENCH_STAMPED.write(sec, nanosec, frame_id, float(fx), float(fy), float(fz),
+                                 0.0, 0.0, float(mz))
 
 
 def _header(classes: MessageClasses, stamp: int, frame_id: str) -> Any:

@@ -5,8 +5,12 @@ Level of a wheel's status, judged over the last report period:
 
 * ERROR when no slip or no load message arrived in the period (no output is possible);
 * WARN when messages were stale, rejected, clamped or failed in the model, or were
-  answered with the ``speed`` parameter because the wheel's ``W/velocity`` was stale;
+  answered with the ``speed`` parameter because the wheel's ``W/velocity`` was stale, or
+  when a peer of one of the wheel's topics cannot exchange messages with it (wrong type,
+  incompatible QoS: :mod:`tire_force_node.endpoint_check`);
 * OK otherwise.
+
+A mismatched peer is also named in the ERROR message: it is often why an input is missing.
 
 The values carry the input rates (Hz, over the period), the active model and the totals
 since start. Also here: the throttle that keeps repeated input warnings out of the log.
@@ -15,7 +19,7 @@ since start. Also here: the throttle that keeps repeated input warnings out of t
 from __future__ import annotations
 
 from dataclasses import dataclass, replace
-from typing import Dict, List, Tuple
+from typing import Dict, List, Sequence, Tuple
 
 from diagnostic_msgs.msg import DiagnosticStatus, KeyValue
 
@@ -53,32 +57,41 @@ class WheelCounters:
         return replace(self)
 
 
-def wheel_level(now: WheelCounters, before: WheelCounters) -> Tuple[bytes, str]:
-    """Return (level, message) of a wheel for the period between two snapshots."""
+def wheel_level(now: WheelCounters, before: WheelCounters,
+                mismatches: Sequence[str] = ()) -> Tuple[bytes, str]:
+    """
+    Return (level, message) of a wheel for the period between two snapshots.
+
+    ``mismatches``: one line per peer that cannot talk to one of the wheel's topics.
+    """
+    peers = f'; {len(mismatches)} mismatched peer(s): {mismatches[0]}' if mismatches else ''
     missing = [topic for topic in ('slip', 'load')
                if getattr(now, topic) == getattr(before, topic)]
     if missing:
         since = 'since start' if all(getattr(now, t) == 0 for t in missing) else 'in the period'
-        return DiagnosticStatus.ERROR, f'no {" and no ".join(missing)} input {since}'
+        return DiagnosticStatus.ERROR, f'no {" and no ".join(missing)} input {since}{peers}'
     grown = [(name, getattr(now, name) - getattr(before, name)) for name in PROBLEM_COUNTERS]
     grown = [(name, count) for name, count in grown if count]
     if grown:
         text = ', '.join(f'{count} {name.replace("_", " ")}' for name, count in grown)
-        return DiagnosticStatus.WARN, f'{text}; last: {now.last_problem}'
+        return DiagnosticStatus.WARN, f'{text}; last: {now.last_problem}{peers}'
+    if mismatches:
+        return DiagnosticStatus.WARN, f'publishing forces{peers}'
     return DiagnosticStatus.OK, 'publishing forces'
 
 
 def wheel_status(name: str, wheel: str, frame_id: str, model: str, speed_source: str,
-                 now: WheelCounters, before: WheelCounters,
-                 period_s: float) -> DiagnosticStatus:
+                 now: WheelCounters, before: WheelCounters, period_s: float,
+                 mismatches: Sequence[str] = ()) -> DiagnosticStatus:
     """
     Return the status of one wheel for the period of ``period_s`` seconds.
 
     :param name: status name, ``<node>: <wheel>``.
     :param speed_source: where the speed of the wheel's latest answered slip came from.
     :param now: counters now; ``before``: at the previous report.
+    :param mismatches: one line per peer that cannot talk to one of the wheel's topics.
     """
-    level, message = wheel_level(now, before)
+    level, message = wheel_level(now, before, mismatches)
 
     def rate(topic: str) -> str:
         count = getattr(now, topic) - getattr(before, topic)
@@ -96,6 +109,7 @@ def wheel_status(name: str, wheel: str, frame_id: str, model: str, speed_source:
         ('rejected_velocity', str(now.rejected_velocity)),
         ('model_errors', str(now.model_errors)), ('clamped', str(now.clamped)),
         ('airborne', str(now.airborne)), ('last_problem', now.last_problem),
+        ('mismatched_peers', str(len(mismatches))), ('mismatches', ' | '.join(mismatches)),
     ]
     return DiagnosticStatus(level=level, name=name, message=message, hardware_id=wheel,
                             values=[KeyValue(key=k, value=v) for k, v in values])

@@ -13,11 +13,16 @@ For each wheel W of the parameter ``wheels``, relative to the node's namespace:
   with a fresh load, stamped with the slip's stamp, frame ``W.frame_id``, force (Fx, Fy, Fz)
   in N and torque (0, 0, Mz) in N*m; with ``publish_all_models`` also ``W/force/<model>``.
 
-``/diagnostics`` gets one status per wheel at 1 Hz. The node knows no model's equations: it
-is generic over :data:`tire_force_node.models.MODEL_CLASSES` (see
-:mod:`tire_force_node.ros_parameters`). Parameter sets are validated as a whole in the
-on-set callback, which builds the new immutable :class:`NodeState`; it replaces the old one
-in the post-set callback, once rclpy has accepted the set. Messages and parameter services
+Inputs are taken and outputs sent as serialized bytes (:mod:`tire_force_node.cdr`, read
+and written by :mod:`tire_force_node.conversion`): rclpy's message objects cost more than
+the rest of a message's handling. ``/diagnostics`` gets one status per wheel at 1 Hz,
+with the peers that cannot exchange messages with the wheel's topics
+(:mod:`tire_force_node.endpoint_check`, which is why the endpoints have no rclpy QoS
+event handlers). The node knows no model's equations: it is generic over
+:data:`tire_force_node.models.MODEL_CLASSES` (see :mod:`tire_force_node.ros_parameters`).
+Parameter sets are validated as a whole in the on-set callback, which builds the new
+immutable :class:`NodeState`; it replaces the old one in the post-set callback, once
+rclpy has accepted the set. Messages and parameter services
 run in one SingleThreadedExecutor, so a message sees either the old or the new state.
 
 Accepted slips are queued with the state of their arrival and answered in batches (one
@@ -32,13 +37,15 @@ from functools import partial
 import signal
 import sys
 import time
-from typing import Any, Dict, List, NamedTuple, Optional, Sequence, Set, Tuple
+from typing import (Any, Callable, Dict, List, NamedTuple, Optional, Sequence, Set, Tuple,
+                    TypeVar)
 
 from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import TwistStamped, Vector3Stamped, WrenchStamped
 from rcl_interfaces.msg import SetParametersResult
 import rclpy
 from rclpy.clock import Clock, ClockType
+from rclpy.event_handler import PublisherEventCallbacks, SubscriptionEventCallbacks
 from rclpy.exceptions import ParameterException
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
@@ -46,9 +53,11 @@ from rclpy.node import Node
 from rclpy.parameter import Parameter
 from rclpy.publisher import Publisher
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+from rclpy.serialization import deserialize_message
 from rclpy.signals import SignalHandlerOptions
+from rclpy.subscription import Subscription
 
-from tire_force_node import batch, conversion, node_arguments
+from tire_force_node import batch, cdr, conversion, endpoint_check, node_arguments
 from tire_force_node.diagnostics import Throttle, wheel_status, WheelCounters
 from tire_force_node.models import TireModel
 from tire_force_node.ros_parameters import (check_wheels, NodeState, ParameterTable,
@@ -65,6 +74,10 @@ LOG_THROTTLE_S = 5.0
 SPIN_TIMEOUT_S = 0.1
 #: Diagnostics ``speed_source`` of a wheel that has had no fresh ``W/velocity``.
 PARAMETER_SPEED = 'parameter speed'
+#: No QoS event handlers: they cost on every executor wake-up; endpoint_check reports
+#: incompatible peers instead.
+_NO_SUBSCRIPTION_EVENTS = SubscriptionEventCallbacks(use_default_callbacks=False)
+_NO_PUBLISHER_EVENTS = PublisherEventCallbacks(use_default_callbacks=False)
 _RELIABILITY = {'reliable': ReliabilityPolicy.RELIABLE,
                 'best_effort': ReliabilityPolicy.BEST_EFFORT}
 
@@ -87,12 +100,13 @@ class Wheel:
         self.reported = WheelCounters()
         self.force: Optional[Publisher] = None
         self.per_model: Dict[str, Publisher] = {}
+        self.subscriptions: List[Subscription] = []
+        # Lines of endpoint_check.mismatches for this wheel's topics at the last report.
+        self.mismatches: Tuple[str, ...] = ()
         # Where the speed of the latest answered slip came from, for diagnostics.
         self.velocity_topic = f'{name}/velocity'
         self.velocity_stale = f'parameter speed ({name}/velocity stale)'
         self.speed_source = PARAMETER_SPEED
-        # Filled and published for every output of this wheel (publish copies it).
-        self.output = WrenchStamped()
 
 
 class QueuedSlip(NamedTuple):
@@ -148,18 +162,21 @@ class TireForceNode(Node):
                                               autostart=False)
         for name in self._table.wheels:
             wheel = Wheel(name)
-            wheel.force = self.create_publisher(WrenchStamped, f'{name}/force',
-                                                self._output_qos)
+            wheel.force = self._output_publisher(f'{name}/force')
             # Loads before slips: when both are queued the executor takes the load first.
-            self.create_subscription(WrenchStamped, f'{name}/load',
-                                     partial(self._on_load, wheel), input_qos)
-            self.create_subscription(TwistStamped, f'{name}/velocity',
-                                     partial(self._on_velocity, wheel), input_qos)
-            self.create_subscription(Vector3Stamped, f'{name}/slip',
-                                     partial(self._on_slip, wheel), input_qos)
+            wheel.subscriptions = [
+                self.create_subscription(msg_type, f'{name}/{topic}', partial(callback, wheel),
+                                         input_qos, raw=True,
+                                         event_callbacks=_NO_SUBSCRIPTION_EVENTS)
+                for msg_type, topic, callback in (
+                    (WrenchStamped, 'load', self._on_load),
+                    (TwistStamped, 'velocity', self._on_velocity),
+                    (Vector3Stamped, 'slip', self._on_slip))]
             self._wheels.append(wheel)
         self._sync_model_publishers()
-        self._diagnostics = self.create_publisher(DiagnosticArray, '/diagnostics', 10)
+        self._diagnostics = self.create_publisher(DiagnosticArray, '/diagnostics', 10,
+                                                  event_callbacks=_NO_PUBLISHER_EVENTS)
+        self._logged_mismatches: Set[str] = set()
         self._reported_at = self._clock.now().nanoseconds
         self.create_timer(DIAGNOSTICS_PERIOD_S, self._publish_diagnostics)
         self.get_logger().info(
@@ -230,41 +247,46 @@ class TireForceNode(Node):
         """Create or remove the ``W/force/<model>`` publishers after publish_all_models."""
         for wheel in self._wheels:
             if self._state.publish_all_models and not wheel.per_model:
-                wheel.per_model = {
-                    model: self.create_publisher(WrenchStamped, f'{wheel.name}/force/{model}',
-                                                 self._output_qos)
-                    for model in self._state.models}
+                wheel.per_model = {model: self._output_publisher(f'{wheel.name}/force/{model}')
+                                   for model in self._state.models}
             elif not self._state.publish_all_models:
                 for publisher in wheel.per_model.values():
                     self.destroy_publisher(publisher)
                 wheel.per_model = {}
 
+    def _output_publisher(self, topic: str) -> Publisher:
+        return self.create_publisher(WrenchStamped, topic, self._output_qos,
+                                     event_callbacks=_NO_PUBLISHER_EVENTS)
+
     # Inputs -----------------------------------------------------------------------------
 
-    def _on_load(self, wheel: Wheel, msg: WrenchStamped) -> None:
+    def _on_load(self, wheel: Wheel, data: bytes) -> None:
         wheel.counters.load += 1
         try:
-            stamp, normal_load = conversion.load_from_msg(msg)
+            stamp, normal_load = read_input(data, conversion.load_from_cdr, WrenchStamped,
+                                            conversion.load_from_msg)
         except conversion.InputError as error:
             self._problem(wheel, 'rejected_load', f'{wheel.name}/load rejected: {error}')
             return
         wheel.inputs.set_load(stamp, self._clock.now().nanoseconds, normal_load)
 
-    def _on_velocity(self, wheel: Wheel, msg: TwistStamped) -> None:
+    def _on_velocity(self, wheel: Wheel, data: bytes) -> None:
         wheel.counters.velocity += 1
         try:
-            stamp, speed = conversion.speed_from_msg(msg)
+            stamp, speed = read_input(data, conversion.speed_from_cdr, TwistStamped,
+                                      conversion.speed_from_msg)
         except conversion.InputError as error:
             self._problem(wheel, 'rejected_velocity',
                           f'{wheel.name}/velocity rejected: {error}')
             return
         wheel.inputs.set_speed(stamp, self._clock.now().nanoseconds, speed)
 
-    def _on_slip(self, wheel: Wheel, msg: Vector3Stamped) -> None:
+    def _on_slip(self, wheel: Wheel, data: bytes) -> None:
         counters = wheel.counters
         counters.slip += 1
         try:
-            slip = conversion.slip_from_msg(msg)
+            slip = read_input(data, conversion.slip_from_cdr, Vector3Stamped,
+                              conversion.slip_from_msg)
         except conversion.InputError as error:
             self._problem(wheel, 'rejected_slip', f'{wheel.name}/slip rejected: {error}')
             return
@@ -347,11 +369,10 @@ class TireForceNode(Node):
                 elif publisher is not None:
                     publisher.publish(self._output(item, state, result))
 
-    def _output(self, item: 'QueuedSlip', state: NodeState,
-                forces: batch.Forces) -> WrenchStamped:
-        return conversion.fill_wrench_stamped(
-            item.wheel.output, item.stamp_ns, state.frame_id(item.wheel.name), forces[0],
-            forces[1], conversion.published_load(item.sample.normal_load), forces[2])
+    def _output(self, item: 'QueuedSlip', state: NodeState, forces: batch.Forces) -> bytes:
+        return conversion.wrench_stamped_cdr(
+            item.stamp_ns, state.frame_id(item.wheel.name), forces[0], forces[1],
+            conversion.published_load(item.sample.normal_load), forces[2])
 
     def _model_error(self, item: 'QueuedSlip', model: TireModel, reason: str) -> None:
         self._problem(item.wheel, 'model_errors', f'{item.wheel.name}: model {model.NAME} '
@@ -368,7 +389,25 @@ class TireForceNode(Node):
 
     # Diagnostics ------------------------------------------------------------------------
 
+    def _check_endpoints(self) -> None:
+        """Find each wheel's mismatched peers; log each mismatch once when it appears."""
+        found: Set[str] = set()
+        for wheel in self._wheels:
+            endpoints = ([endpoint_check.own_endpoint(self, s, False)
+                          for s in wheel.subscriptions]
+                         + [endpoint_check.own_endpoint(self, p, True)
+                            for p in (wheel.force, *wheel.per_model.values())])
+            wheel.mismatches = tuple(
+                line for endpoint in endpoints if endpoint is not None
+                for line in endpoint_check.mismatches(endpoint,
+                                                      endpoint_check.peers(self, endpoint)))
+            found.update(wheel.mismatches)
+        for line in sorted(found - self._logged_mismatches):
+            self.get_logger().warning(line)
+        self._logged_mismatches = found
+
     def _publish_diagnostics(self) -> None:
+        self._check_endpoints()
         now = self._clock.now()
         period_s = (now.nanoseconds - self._reported_at) / 1e9
         self._reported_at = now.nanoseconds
@@ -379,7 +418,8 @@ class TireForceNode(Node):
         for wheel in self._wheels:
             array.status.append(wheel_status(
                 f'{node_name}: {wheel.name}', wheel.name, state.frame_id(wheel.name),
-                state.active, wheel.speed_source, wheel.counters, wheel.reported, period_s))
+                state.active, wheel.speed_source, wheel.counters, wheel.reported, period_s,
+                wheel.mismatches))
             wheel.reported = wheel.counters.snapshot()
         self._diagnostics.publish(array)
 
@@ -391,6 +431,28 @@ class TireForceNode(Node):
     def counters(self, wheel: str) -> WheelCounters:
         """Return a copy of the counters of ``wheel`` (for tests and tools)."""
         return next(w for w in self._wheels if w.name == wheel).counters.snapshot()
+
+
+Value = TypeVar('Value')
+
+
+def read_input(data: bytes, from_cdr: Callable[[bytes], Value], msg_type: Any,
+               from_msg: Callable[[Any], Value]) -> Value:
+    """
+    Return the model input of a serialized message; raise ``InputError`` if unusable.
+
+    Plain CDR is read directly (``from_cdr``); another encoding is deserialized by the
+    middleware as ``msg_type`` and read with ``from_msg``, by the same checks.
+    """
+    try:
+        return from_cdr(data)
+    except cdr.UnsupportedEncoding as error:
+        try:
+            msg = deserialize_message(data, msg_type)
+        except Exception as failure:  # whatever the middleware raises: reject the message
+            raise conversion.InputError(f'{error}, and not deserializable ({failure})') \
+                from None
+        return from_msg(msg)
 
 
 def _stamp_text(stamp_ns: int) -> str:

@@ -1,0 +1,90 @@
+"""
+Plain CDR (XCDR1) reading and writing of the node's stamped messages, without ROS.
+
+The node takes its inputs and sends its outputs as serialized bytes: building and
+reading rclpy message objects (six nested Python objects for a ``WrenchStamped``) costs
+more than the rest of a message's handling. Every message the node uses is a
+``std_msgs/Header`` followed by float64 fields, so one rule lays them all out:
+
+* bytes 0-3: encapsulation, ``00 01`` little-endian or ``00 00`` big-endian plain CDR,
+  then two option bytes;
+* data (offsets from byte 4): int32 ``stamp.sec``, uint32 ``stamp.nanosec``, uint32
+  string length n (with its NUL), n bytes ``frame_id``; then padding to a multiple of 8,
+  then the float64 fields in declaration order.
+
+Any other encapsulation (XCDR2, parameter lists) raises ``UnsupportedEncoding``: the
+caller deserializes such a message with its middleware instead. Bytes that do not hold
+the message raise ``MalformedMessage``.
+"""
+
+from __future__ import annotations
+
+import struct
+from typing import Dict, Tuple
+
+#: Encapsulation of what :func:`write_stamped` writes: little-endian plain CDR.
+CDR_LE_HEADER = b'\x00\x01\x00\x00'
+_HEAD = {b'\x00\x01': struct.Struct('<iII'), b'\x00\x00': struct.Struct('>iII')}
+_FLOAT64 = {b'\x00\x01': '<', b'\x00\x00': '>'}
+_ENCAPSULATION = 4
+_HEAD_SIZE = 12  # sec, nanosec, string length
+_MAX_FRAMES = 64
+
+
+class UnsupportedEncoding(ValueError):
+    """The bytes are a representation other than plain CDR (e.g. XCDR2)."""
+
+
+class MalformedMessage(ValueError):
+    """The bytes are too short for the message or hold an impossible string length."""
+
+
+def read_stamped(data: bytes, first: int, count: int) -> Tuple[int, int, Tuple[float, ...]]:
+    """
+    Return (stamp.sec, stamp.nanosec, floats) of a header-then-float64 message.
+
+    ``floats`` are the ``count`` float64 fields from field index ``first`` on (0 = the
+    first field after the header): ``WrenchStamped`` force.z is ``first`` 2, count 1.
+    """
+    kind = bytes(data[:2])
+    head = _HEAD.get(kind)
+    if head is None:
+        raise UnsupportedEncoding(f'encapsulation {bytes(data[:4]).hex()} is not plain CDR')
+    if len(data) < _ENCAPSULATION + _HEAD_SIZE:
+        raise MalformedMessage(f'{len(data)} bytes: too short for a std_msgs/Header')
+    sec, nanosec, length = head.unpack_from(data, _ENCAPSULATION)
+    start = _fields_offset(length) + 8 * first
+    if length == 0 or start + 8 * count > len(data):
+        raise MalformedMessage(f'{len(data)} bytes with a frame_id of {length} bytes: '
+                               f'too short for {first + count} float64 fields')
+    return sec, nanosec, struct.unpack_from(f'{_FLOAT64[kind]}{count}d', data, start)
+
+
+def _fields_offset(string_length: int) -> int:
+    """Return the byte offset of the first float64 after a header with that string."""
+    end = _HEAD_SIZE + string_length
+    return _ENCAPSULATION + (end + 7) // 8 * 8
+
+
+class StampedWriter:
+    """Write header-then-float64 messages as little-endian plain CDR bytes."""
+
+    def __init__(self, count: int) -> None:
+        """Write messages of ``count`` float64 fields after the header."""
+        self._count = count
+        # Per frame_id: the layout and the bytes from string length to padding.
+        self._structs: Dict[str, Tuple[struct.Struct, bytes]] = {}
+
+    def write(self, sec: int, nanosec: int, frame_id: str, *floats: float) -> bytes:
+        """Return the bytes of the message with this stamp, frame and float64 fields."""
+        cached = self._structs.get(frame_id)
+        if cached is None:
+            text = frame_id.encode() + b'\x00'
+            pad = _fields_offset(len(text)) - _ENCAPSULATION - _HEAD_SIZE - len(text)
+            block = struct.pack('<I', len(text)) + text + bytes(pad)
+            cached = (struct.Struct(f'<4siI{len(block)}s{self._count}d'), block)
+            if len(self._structs) >= _MAX_FRAMES:
+                self._structs.clear()  # frame_ids changed by parameter many times
+            self._structs[frame_id] = cached
+        layout, block = cached
+        return layout.pack(CDR_LE_HEADER, sec, nanosec, block, *floats)
