@@ -57,23 +57,44 @@ def magic_formula(x: Any, b: Any, c: Any, d: Any, e: Any, ops: Any = NUMPY_TRIG)
     return d * ops.sin(c * ops.atan(bx - e * (bx - ops.atan(bx))))
 
 
-def bakker_coefficients(output: str,
-                        load_kn: np.ndarray) -> Tuple[np.ndarray, float, np.ndarray, np.ndarray]:
-    """
-    Return (B, C, D, E) of the 1987 table for ``output`` ('fx', 'fy', 'mz') at Fz in kN.
+#: Rows of the stacked curves: Fx(kappa), -Fy(alpha), Mz(alpha). One numpy call then
+#: serves all three (a model call's cost on the node's small batches is per numpy call).
+_ROWS = ('fx', 'fy', 'mz')
+_TABLE = np.array([BAKKER_1987[output] for output in _ROWS])
+_FY_ROW = _ROWS.index('fy')
+#: Per row: the table's slip unit per SI unit (% per 1, deg per rad), the ISO sign of D.
+_SLIP_SCALE = np.array([_PERCENT, _DEG, _DEG])
+_ISO_SIGN = np.array([1.0, 1.0, -1.0])
 
-    B is per % slip for 'fx' and per degree for 'fy' and 'mz'; D is in N or N*m; C is the
-    table's constant. The polynomials are in Horner form (fewer numpy calls per sample batch).
+
+def _rows(values: np.ndarray, ndim: int) -> np.ndarray:
+    """Return 3 per-row values shaped to broadcast against (3,) + an ndim-dim shape."""
+    return values.reshape((3,) + (1,) * ndim)
+
+
+def bakker_table(load_kn: np.ndarray) -> Tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """
-    c, x1, x2, x3, x4, x5, x6, x7, x8 = BAKKER_1987[output]
+    Return (B, C, D, E) of the 1987 table at Fz in kN, rows fx, fy, mz (axis 0).
+
+    B is per % slip for fx and per degree for fy and mz; D is in N or N*m; C holds the
+    table's constants. The polynomials are in Horner form.
+    """
     fz = np.minimum(load_kn, BAKKER_MAX_LOAD_KN)
+    c, x1, x2, x3, x4, x5, x6, x7, x8 = (_rows(column, fz.ndim) for column in _TABLE.T)
     d = (x1 * fz + x2) * fz
-    if output == 'fy':
-        bcd = x3 * np.sin(x4 * np.arctan(x5 * fz))
-    else:
-        bcd = (x3 * fz + x4) * fz * np.exp(-x5 * fz)
+    bcd = (x3 * fz + x4) * fz * np.exp(-x5 * fz)
+    # Fy's BCD is a sine of an arctangent of the load, not the others' polynomial.
+    bcd[_FY_ROW] = x3[_FY_ROW] * np.sin(x4[_FY_ROW] * np.arctan(x5[_FY_ROW] * fz))
     e = (x6 * fz + x7) * fz + x8
     return safe_divide(bcd, c * d), c, d, e
+
+
+def bakker_coefficients(output: str,
+                        load_kn: np.ndarray) -> Tuple[np.ndarray, float, np.ndarray, np.ndarray]:
+    """Return (B, C, D, E) of :func:`bakker_table` for ``output`` ('fx', 'fy', 'mz')."""
+    row = _ROWS.index(output)
+    b, _, d, e = bakker_table(np.asarray(load_kn, dtype=float))
+    return b[row], float(_TABLE[row, 0]), d[row], e[row]
 
 
 def _fixed_default(output: str, slip_scale: float) -> Dict[str, float]:
@@ -134,44 +155,30 @@ class MagicFormula(TireModel):
             counts['normal_load'] = int(np.count_nonzero(load > 1000.0 * BAKKER_MAX_LOAD_KN))
         return counts
 
-    def _curves(self, inputs: Inputs) -> Dict[str, Tuple[np.ndarray, ...]]:
-        """Return per output (B, C, D, E, Sh, Sv) in SI slip units and the ISO sign."""
+    def _curves(self, inputs: Inputs) -> Tuple[np.ndarray, ...]:
+        """Return (B, C, D, E, Sh, Sv), rows fx, fy, mz, in SI slip units and ISO sign."""
         p = self._params
         scale = p['friction_scale']
+        ndim = inputs.normal_load.ndim
         if p['coefficients'] == 'bakker1987':
-            load_kn = inputs.normal_load / 1000.0
-            curves = {}
-            for output, slip_scale, sign in (('fx', _PERCENT, 1.0), ('fy', _DEG, 1.0),
-                                             ('mz', _DEG, -1.0)):
-                b, c, d, e = bakker_coefficients(output, load_kn)
-                curves[output] = (b * slip_scale / scale, c, sign * d * scale, e, 0.0, 0.0)
-            return curves
-        return {
-            output: (p[f'b{k}'] / scale, p[f'c{k}'], p[f'd{k}'] * scale, p[f'e{k}'],
-                     p[f'sh{k}'], p[f'sv{k}'])
-            for output, k in (('fx', 'x'), ('fy', 'y'), ('mz', 'z'))
-        }
+            b, c, d, e = bakker_table(inputs.normal_load / 1000.0)
+            zero = _rows(np.zeros(3), ndim)
+            return (b * _rows(_SLIP_SCALE, ndim) / scale, c, _rows(_ISO_SIGN, ndim) * d * scale,
+                    e, zero, zero)
+        b, c, d, e, sh, sv = (_rows(np.array([p[f'{name}{k}'] for k in 'xyz']), ndim)
+                              for name in ('b', 'c', 'd', 'e', 'sh', 'sv'))
+        return b / scale, c, d * scale, e, sh, sv
 
     def _evaluate(self, inputs: Inputs) -> Tuple[np.ndarray, np.ndarray, np.ndarray]:
-        curves = self._curves(inputs)
+        b, c, d, e, sh, sv = self._curves(inputs)
         kappa = inputs.slip_ratio
         alpha = inputs.slip_angle
-        bx, cx = curves['fx'][:2]
-        by, cy = curves['fy'][:2]
+        stiffness = b * c
         # Normalized slips: slip over the slip where the linear curve reaches D.
-        nx = kappa * bx * cx
-        ny = alpha * by * cy
-        rho = np.hypot(nx, ny)
-        share_x = safe_divide(np.abs(nx), rho, where_zero=1.0)
-        share_y = safe_divide(np.abs(ny), rho, where_zero=1.0)
-        kappa_eq = np.sign(kappa) * safe_divide(rho, bx * cx)
-        alpha_eq = np.sign(alpha) * safe_divide(rho, by * cy)
-        fx = share_x * _shifted(curves['fx'], kappa_eq)
-        fy = -share_y * _shifted(curves['fy'], alpha_eq)
-        mz = share_y * _shifted(curves['mz'], alpha_eq)
-        return fx, fy, mz
-
-
-def _shifted(curve: Tuple[np.ndarray, ...], slip: np.ndarray) -> np.ndarray:
-    b, c, d, e, sh, sv = curve
-    return magic_formula(slip + sh, b, c, d, e) + sv
+        normalized = np.stack([kappa * stiffness[0], alpha * stiffness[1]])
+        rho = np.hypot(normalized[0], normalized[1])
+        share = safe_divide(np.abs(normalized), rho, where_zero=1.0)
+        equivalent = np.sign(np.stack([kappa, alpha])) * safe_divide(rho, stiffness[:2])
+        # Rows fx, fy, mz at the equivalent kappa, alpha, alpha.
+        curves = magic_formula(equivalent[[0, 1, 1]] + sh, b, c, d, e) + sv
+        return share[0] * curves[0], -share[1] * curves[1], share[1] * curves[2]
