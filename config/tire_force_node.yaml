@@ -26,6 +26,12 @@
     #   by arrival time when a stamp is zero); with an older one the parameter speed is used and
     #   the slip counts as stale_velocity; allowed: [0, inf]
     velocity_timeout: 0.5
+    # Most slip messages answered by one model call. Slips of different wheels wait until the batch
+    #   holds batch_size (or one per wheel), a wheel sends its next slip, a parameter changes, or 1
+    #   ms has passed since the first. 1 answers each slip at once; the number of wheels answers a
+    #   whole estimator cycle with one call (least CPU, longest wait for the first wheel); allowed:
+    #   [1, 1000]
+    batch_size: 2
     # QoS reliability of the input subscriptions (read-only). best_effort with input_depth 5 is the
     #   sensor-data profile and matches reliable and best-effort publishers; allowed: one of
     #   best_effort, reliable

@@ -9,6 +9,7 @@ come from the models library called directly.
 import contextlib
 import itertools
 import math
+import time
 
 from diagnostic_msgs.msg import DiagnosticStatus
 from geometry_msgs.msg import WrenchStamped
@@ -24,6 +25,7 @@ from rclpy.parameter import Parameter
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from rosgraph_msgs.msg import Clock
 from std_msgs.msg import Float64
+from tire_force_node import batch
 from tire_force_node.models import make_model, MAX_SLIP_ANGLE, MODEL_CLASSES, MODEL_NAMES
 from tire_force_node.models.base import Parameter as Spec, TireModel
 from tire_force_node.node import TireForceNode
@@ -112,8 +114,36 @@ def test_outputs_match_the_library_for_each_model_and_wheel(running):
             assert abs(msg.wrench.force.x) > 1.0 and abs(msg.wrench.force.y) > 1.0
 
 
+@pytest.mark.parametrize('size, batches', [(1, [1, 1, 1, 1]), (2, [2, 2]), (4, [4]),
+                                           (9, [4])])
+def test_batch_size_sets_the_slips_of_one_model_call(running, monkeypatch, size, batches):
+    _, probe = running
+    assert probe.set_parameters(batch_size=size)[0].successful
+    sizes = []
+    evaluate = batch.evaluate
+
+    def recording(model, samples, inputs=None):
+        sizes.append(len(samples))
+        return evaluate(model, samples, inputs)
+
+    monkeypatch.setattr(batch, 'evaluate', recording)
+    model = make_model('magic_formula')
+    stamp = next_stamp()
+    samples = {w: (-0.02 * (i + 1), 0.01 * (i - 1.5), 3000.0 + 300.0 * i)
+               for i, w in enumerate(WHEELS)}
+    for wheel, (_, _, fz) in samples.items():
+        probe.load[wheel].publish(load_msg(stamp, fz))
+    for wheel, (kappa, alpha, _) in samples.items():
+        probe.slip[wheel].publish(slip_msg(stamp, kappa, alpha))
+    time.sleep(0.05)  # all eight delivered before the node spins: one cycle, queued at once
+    for wheel, (kappa, alpha, fz) in samples.items():
+        (msg,) = probe.wait_outputs(f'{wheel}/force', 1)
+        assert_output(msg, expected(model, kappa, alpha, fz), fz, stamp, wheel)
+    assert sizes == batches
+
+
 def test_a_burst_of_every_wheel_gets_one_output_each(running):
-    """All wheels at once (one batch), then two slips of one wheel back to back."""
+    """All wheels at once, then two slips of one wheel back to back."""
     _, probe = running
     model = make_model('magic_formula')
     stamp = next_stamp()

@@ -202,6 +202,14 @@ def test_fresh_speed_by_stamps_and_by_arrival():
     assert inputs.fresh_speed(10 * NS, 5 * NS + 600_000_000, timeout) is None
 
 
+def test_batch_size_parameter(table, state):
+    assert state.batch_size == 2
+    assert table.update(state, {'batch_size': 1}).batch_size == 1
+    for bad in (0, -3, 1001):
+        with pytest.raises(ValueError, match='batch_size'):
+            table.update(state, {'batch_size': bad})
+
+
 def test_velocity_timeout_parameter(table, state):
     assert state.velocity_timeout_ns == 500_000_000  # 0.5 s
     assert table.update(state, {'velocity_timeout': 2.5}).velocity_timeout_ns == 2_500_000_000

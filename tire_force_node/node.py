@@ -26,9 +26,10 @@ rclpy has accepted the set. Messages and parameter services
 run in one SingleThreadedExecutor, so a message sees either the old or the new state.
 
 Accepted slips are queued with the state of their arrival and answered in batches (one
-vectorized model call per batch, :mod:`tire_force_node.batch`): when every wheel has a
-queued slip, when a wheel's next slip comes, before a parameter change is applied, or
-BATCH_WAIT_S after the first queued slip, whichever comes first.
+vectorized model call per batch, :mod:`tire_force_node.batch`): when the batch holds
+``batch_size`` slips (at most one per wheel), when a wheel's next slip comes, before a
+parameter change is applied, or BATCH_WAIT_S after the first queued slip, whichever comes
+first.
 """
 
 from __future__ import annotations
@@ -129,8 +130,8 @@ class TireForceNode(Node):
         start (params file, ``-p``) is invalid; the text names the parameter.
         """
         super().__init__(node_name, **kwargs)
-        # Slips waiting for their batch: at most one per wheel, answered when every wheel
-        # has one, or BATCH_WAIT_S after the first, whichever is first.
+        # Slips waiting for their batch: at most one per wheel, answered when there are
+        # batch_size of them, or BATCH_WAIT_S after the first, whichever is first.
         self._queue: List[QueuedSlip] = []
         self._queued_wheels: Set[str] = set()
         self._flush_armed = False
@@ -317,8 +318,8 @@ class TireForceNode(Node):
         self._queue.append(QueuedSlip(wheel, state, slip.stamp_ns, batch.Sample(
             slip.slip_ratio, slip.slip_angle, normal_load, speed, slip.camber)))
         self._queued_wheels.add(wheel.name)
-        if len(self._queued_wheels) == len(self._wheels):
-            self._flush()  # every wheel's slip of this cycle is here
+        if len(self._queued_wheels) >= min(state.batch_size, len(self._wheels)):
+            self._flush()  # the batch is full
         elif not self._flush_armed:
             self._flush_armed = True
             self._flush_timer.reset()

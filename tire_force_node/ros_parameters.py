@@ -79,6 +79,13 @@ NODE_SETTINGS: Tuple[Setting, ...] = (
             'header stamps; by arrival time when a stamp is zero); with an older one the '
             'parameter speed is used and the slip counts as stale_velocity',
             unit='s', minimum=0.0),
+    Setting('batch_size', 2,
+            'Most slip messages answered by one model call. Slips of different wheels wait '
+            'until the batch holds batch_size (or one per wheel), a wheel sends its next '
+            'slip, a parameter changes, or 1 ms has passed since the first. 1 answers each '
+            'slip at once; the number of wheels answers a whole estimator cycle with one '
+            'call (least CPU, longest wait for the first wheel)',
+            unit='slips', minimum=1, maximum=1000),
     Setting('input_reliability', 'best_effort',
             'QoS reliability of the input subscriptions (read-only). best_effort with '
             'input_depth 5 is the sensor-data profile and matches reliable and best-effort '
@@ -214,6 +221,11 @@ class NodeState:
     def velocity_timeout_ns(self) -> int:
         """Return the velocity timeout in integer nanoseconds."""
         return int(round(self.values['velocity_timeout'] * NS_PER_S))
+
+    @property
+    def batch_size(self) -> int:
+        """Return the most slips answered by one model call."""
+        return self.values['batch_size']
 
     @property
     def publish_all_models(self) -> bool:
