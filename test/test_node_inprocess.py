@@ -465,7 +465,7 @@ def check_mismatched_peers_reported(probe, capfd, stack):
         '/rear_right/force: subscription /probe has incompatible QoS (Volatile publisher and '
         'transient local subscription): no messages pass']
     try:
-        for _ in range(5):  # discovery first: until a report has both peers
+        for _ in range(10):  # discovery, and the wheels' checks in turn: both peers found
             statuses = next_report(probe)
             if statuses['rear_right'][1]['mismatched_peers'] == '2':
                 break
@@ -482,7 +482,7 @@ def check_mismatched_peers_reported(probe, capfd, stack):
         intruder.destroy_publisher(wrong_type)
         intruder.destroy_node()
         probe.node.destroy_subscription(durable)
-    for _ in range(5):
+    for _ in range(10):
         if next_report(probe)['rear_right'][1]['mismatched_peers'] == '0':
             break
     else:

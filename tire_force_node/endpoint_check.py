@@ -7,8 +7,9 @@ subscriber of a volatile one, ...), exchanges no message with the node, silently
 reports these through one QoS event handler per policy and endpoint, but every handler is
 walked on every executor wake-up: the node's 36 default handlers cost more per wake-up
 than the rest of its wait set (``bench/bench_node.py``). So the node creates its endpoints
-without them, and at each diagnostics period checks its topics' peers in the ROS graph
-with :func:`mismatches`; what it finds goes to ``/diagnostics`` and, once, to the log.
+without them, and at each diagnostics period checks the peers of one wheel's topics in
+the ROS graph with :func:`mismatches`, the wheels in turn; what it finds goes to
+``/diagnostics`` and, once, to the log.
 """
 
 from __future__ import annotations

@@ -16,7 +16,8 @@ For each wheel W of the parameter ``wheels``, relative to the node's namespace:
 Inputs are taken and outputs sent as serialized bytes (:mod:`tire_force_node.cdr`, read
 and written by :mod:`tire_force_node.conversion`): rclpy's message objects cost more than
 the rest of a message's handling. ``/diagnostics`` gets one status per wheel at 1 Hz,
-with the peers that cannot exchange messages with the wheel's topics
+with the peers that cannot exchange messages with the wheel's topics (one wheel checked
+per period, in turn)
 (:mod:`tire_force_node.endpoint_check`, which is why the endpoints have no rclpy QoS
 event handlers). The node knows no model's equations: it is generic over
 :data:`tire_force_node.models.MODEL_CLASSES` (see :mod:`tire_force_node.ros_parameters`).
@@ -102,8 +103,10 @@ class Wheel:
         self.force: Optional[Publisher] = None
         self.per_model: Dict[str, Publisher] = {}
         self.subscriptions: List[Subscription] = []
-        # Lines of endpoint_check.mismatches for this wheel's topics at the last report.
+        # Lines of endpoint_check.mismatches for this wheel's topics at its last check.
         self.mismatches: Tuple[str, ...] = ()
+        # Each of its publishers' and subscriptions' own endpoint, once the graph shows it.
+        self.endpoints: Dict[Any, endpoint_check.OwnEndpoint] = {}
         # Where the speed of the latest answered slip came from, for diagnostics.
         self.velocity_topic = f'{name}/velocity'
         self.velocity_stale = f'parameter speed ({name}/velocity stale)'
@@ -177,7 +180,7 @@ class TireForceNode(Node):
         self._sync_model_publishers()
         self._diagnostics = self.create_publisher(DiagnosticArray, '/diagnostics', 10,
                                                   event_callbacks=_NO_PUBLISHER_EVENTS)
-        self._logged_mismatches: Set[str] = set()
+        self._endpoint_checks = 0
         self._reported_at = self._clock.now().nanoseconds
         self.create_timer(DIAGNOSTICS_PERIOD_S, self._publish_diagnostics)
         self.get_logger().info(
@@ -252,6 +255,7 @@ class TireForceNode(Node):
                                    for model in self._state.models}
             elif not self._state.publish_all_models:
                 for publisher in wheel.per_model.values():
+                    wheel.endpoints.pop(publisher, None)
                     self.destroy_publisher(publisher)
                 wheel.per_model = {}
 
@@ -391,21 +395,29 @@ class TireForceNode(Node):
     # Diagnostics ------------------------------------------------------------------------
 
     def _check_endpoints(self) -> None:
-        """Find each wheel's mismatched peers; log each mismatch once when it appears."""
-        found: Set[str] = set()
-        for wheel in self._wheels:
-            endpoints = ([endpoint_check.own_endpoint(self, s, False)
-                          for s in wheel.subscriptions]
-                         + [endpoint_check.own_endpoint(self, p, True)
-                            for p in (wheel.force, *wheel.per_model.values())])
-            wheel.mismatches = tuple(
-                line for endpoint in endpoints if endpoint is not None
-                for line in endpoint_check.mismatches(endpoint,
-                                                      endpoint_check.peers(self, endpoint)))
-            found.update(wheel.mismatches)
-        for line in sorted(found - self._logged_mismatches):
-            self.get_logger().warning(line)
-        self._logged_mismatches = found
+        """
+        Find the mismatched peers of one wheel's topics; log each new one once.
+
+        One wheel per diagnostics period, in turn: a graph query costs about 55 us, and all
+        of them at once would hold up the messages of that moment.
+        """
+        wheel = self._wheels[self._endpoint_checks % len(self._wheels)]
+        self._endpoint_checks += 1
+        lines: List[str] = []
+        for entity, publisher in ([(s, False) for s in wheel.subscriptions]
+                                  + [(p, True) for p in (wheel.force,
+                                                         *wheel.per_model.values())]):
+            endpoint = wheel.endpoints.get(entity)
+            if endpoint is None:
+                endpoint = endpoint_check.own_endpoint(self, entity, publisher)
+                if endpoint is None:
+                    continue  # not in the graph yet
+                wheel.endpoints[entity] = endpoint
+            lines += endpoint_check.mismatches(endpoint, endpoint_check.peers(self, endpoint))
+        for line in lines:
+            if line not in wheel.mismatches:
+                self.get_logger().warning(line)
+        wheel.mismatches = tuple(lines)
 
     def _publish_diagnostics(self) -> None:
         self._check_endpoints()
