@@ -250,9 +250,11 @@ def _stop(process: subprocess.Popen, grace_s: float = 0.0) -> None:
 
 
 def measure(rate: float, segments: Sequence[str], segment_s: float, model: str,
-            input_depth: int) -> Dict[str, dict]:
+            input_depth: int, node_parameters: Sequence[str] = ()) -> Dict[str, dict]:
     """
     Run the segments; return per target: sent, received, cpu_s, latency_ns, late.
+
+    ``node_parameters``: more ``name:=value`` parameters of the node.
 
     The node's entry also has ``stale`` and ``rejected``, from its last diagnostics.
     """
@@ -263,7 +265,9 @@ def measure(rate: float, segments: Sequence[str], segment_s: float, model: str,
         processes['node'] = subprocess.Popen(
             [str(NODE_EXECUTABLE), '--ros-args', '-r', f'__ns:={NAMESPACES["node"]}', '-p',
              f'model:={model}', '-p', f'output_depth:={OUTPUT_DEPTH}', '-p',
-             f'input_depth:={input_depth}', '--log-level', 'error'])
+             f'input_depth:={input_depth}',
+             *(word for parameter in node_parameters for word in ('-p', parameter)),
+             '--log-level', 'error'])
     for relay, lean in (('relay', []), ('lean_relay', ['--lean'])):
         if relay in targets:
             processes[relay] = subprocess.Popen(
@@ -366,6 +370,8 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     parser.add_argument('--search-duration', type=float, default=15.0)
     parser.add_argument('--input-depth', type=int, default=5,
                         help='input_depth of the node and the relay (the node default: 5)')
+    parser.add_argument('--batch-size', type=int,
+                        help="the node's batch_size (default: the node's default)")
     parser.add_argument('--segments', nargs='*', help=argparse.SUPPRESS)
     parser.add_argument('--segment-duration', type=float, help=argparse.SUPPRESS)
     args = parser.parse_args(argv)
@@ -385,15 +391,22 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     return 0
 
 
+def node_parameters(args: argparse.Namespace) -> List[str]:
+    """Return the node's ``name:=value`` parameters that the options set."""
+    return [] if args.batch_size is None else [f'batch_size:={args.batch_size}']
+
+
 def main_run(args: argparse.Namespace) -> None:
     """Print the node vs relay table of the main run."""
     segments = list(BLOCK) * args.blocks
     segment_s = args.duration / (len(segments) // len(TARGET_NAMES))
     print(f'{len(WHEELS)} wheels x {args.rate:g} Hz x {args.duration:g} s per target '
           f'({len(segments)} segments of {segment_s:g} s), model {args.model}, input_depth '
-          f'{args.input_depth}, ROS_DOMAIN_ID {os.environ["ROS_DOMAIN_ID"]}, load average '
+          f'{args.input_depth}, node parameters {node_parameters(args) or "default"}, '
+          f'ROS_DOMAIN_ID {os.environ["ROS_DOMAIN_ID"]}, load average '
           f'(1 min) {os.getloadavg()[0]:.2f}', flush=True)
-    results = measure(args.rate, segments, segment_s, args.model, args.input_depth)
+    results = measure(args.rate, segments, segment_s, args.model, args.input_depth,
+                      node_parameters(args))
     f = {target: figures(result) for target, result in results.items()}
     late = ', '.join(f'{TARGET_NAMES[t]} {r["late"]}' for t, r in results.items())
     print(f'\nslip messages sent to each: {results["node"]["sent"]}; publisher ticks late '
@@ -422,7 +435,7 @@ def search(args: argparse.Namespace) -> None:
     best = None
     for rate in args.rates:
         result = measure(rate, ['node'], args.search_duration, args.model,
-                         args.input_depth)['node']
+                         args.input_depth, node_parameters(args))['node']
         f = figures(result)
         print(f'| {rate:g} | {result["sent"]} | {f["lost"]} | {result["stale"]} | '
               f'{f["cpu_us"]:.0f} | {f["median_ms"]:.2f} | {f["p99_ms"]:.2f} |', flush=True)
