@@ -2,6 +2,7 @@
 
 import json
 import math
+import os
 from pathlib import Path
 import signal
 import subprocess
@@ -198,7 +199,8 @@ def _running(pid):
         return False
 
 
-def test_ctrl_c_stops_the_node_and_writes_no_bag(tmp_path):
+@pytest.mark.parametrize('sig', [signal.SIGINT, signal.SIGTERM], ids=['SIGINT', 'SIGTERM'])
+def test_ctrl_c_or_sigterm_stops_the_node_and_writes_no_bag(tmp_path, sig):
     # 4 s of recorded time paced at --rate 1: the replay is surely still sending when the
     # signal comes, once its staging folder for OUT exists.
     bag = make_drive_bag(tmp_path / 'drive', rate=50.0, duration=4.0)
@@ -206,6 +208,7 @@ def test_ctrl_c_stops_the_node_and_writes_no_bag(tmp_path):
     replay = subprocess.Popen([str(BIN / 'tire_force_replay'), str(bag), str(out),
                                '--rate', '1'], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                               text=True)
+    node = None
     try:
         deadline = time.monotonic() + 60.0
         while not list(tmp_path.glob('.out.*.tmp')):
@@ -214,12 +217,14 @@ def test_ctrl_c_stops_the_node_and_writes_no_bag(tmp_path):
             time.sleep(0.05)
         node, = _children(replay.pid)
         # To the replay alone, not its process group: the tool itself must stop the node.
-        replay.send_signal(signal.SIGINT)
+        replay.send_signal(sig)
         stdout, stderr = replay.communicate(timeout=30)
     finally:
         if replay.poll() is None:
             replay.kill()
             replay.wait()
+        if node is not None and _running(node):
+            os.kill(node, signal.SIGKILL)  # the failure below says so; leave no node behind
     assert replay.returncode == 130
     assert stderr == 'tire_force_replay: interrupted\n' and stdout == ''
     assert not _running(node)

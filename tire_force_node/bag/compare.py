@@ -18,7 +18,8 @@ import sys
 from typing import Dict, List, Optional, Sequence, Tuple
 
 from tire_force_node.bag import comparison as comparing
-from tire_force_node.bag.errors import BagError, fail, interrupted, ToolError, warn
+from tire_force_node.bag.errors import (BagError, fail, interrupted, sigterm_as_interrupt,
+                                        ToolError, warn)
 from tire_force_node.bag.options import finite, namespace, ToolParser, wheel_list
 from tire_force_node.bag.report import write_report
 from tire_force_node.bag.store import atomic_directory, check_output_dir
@@ -132,7 +133,8 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     """Run the tool; return the process exit code."""
     args = parse_args(argv)
     try:
-        result, written = run(args)
+        with sigterm_as_interrupt():
+            result, written = run(args)
     except (BagError, ToolError, ParamsFileError, OSError, ValueError) as error:
         return fail(TOOL, error)
     except KeyboardInterrupt:  # the staged report is removed on the way out

@@ -2,12 +2,15 @@
 
 from __future__ import annotations
 
+from contextlib import contextmanager
+import signal
 import sys
-from typing import Optional, TextIO
+from typing import Any, Iterator, Optional, TextIO
 
 from tire_force_node.atomic_write import PathLike
 
-#: Exit code after Ctrl-C: 128 + SIGINT (2), as a shell reports a process it interrupted.
+#: Exit code after Ctrl-C (or SIGTERM): 128 + SIGINT (2), as a shell reports a process it
+#: interrupted.
 EXIT_INTERRUPTED = 130
 
 
@@ -44,6 +47,26 @@ def fail(tool: str, error: BaseException, stream: Optional[TextIO] = None) -> in
     """Print ``tool: error: message`` on one line to stderr; return the exit code 1."""
     print(f'{tool}: error: {_one_line(str(error))}', file=stream or sys.stderr)
     return 1
+
+
+@contextmanager
+def sigterm_as_interrupt() -> Iterator[None]:
+    """
+    While inside, make SIGTERM raise ``KeyboardInterrupt``, as Ctrl-C does.
+
+    So a tool stopped by a supervisor cleans up as after Ctrl-C (staged output removed, the
+    replay's node stopped) instead of dying where it stands. The previous handler returns
+    on the way out.
+    """
+    previous = signal.signal(signal.SIGTERM, _interrupt)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGTERM, previous)
+
+
+def _interrupt(signum: int, frame: Any) -> None:
+    raise KeyboardInterrupt
 
 
 def interrupted(tool: str, stream: Optional[TextIO] = None) -> int:

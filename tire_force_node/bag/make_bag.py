@@ -18,7 +18,7 @@ from typing import Optional, Sequence
 import numpy as np
 from tire_force_node import conversion
 from tire_force_node.bag import scenarios, topics
-from tire_force_node.bag.errors import fail, interrupted, ToolError
+from tire_force_node.bag.errors import fail, interrupted, sigterm_as_interrupt, ToolError
 from tire_force_node.bag.options import finite, integer, namespace, ToolParser, wheel_list
 from tire_force_node.bag.progress import progress
 from tire_force_node.bag.store import (atomic_directory, BagWriter, check_output_dir,
@@ -139,7 +139,8 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     """Run the tool; return the process exit code."""
     args = parse_args(argv)
     try:
-        count = run(args)
+        with sigterm_as_interrupt():
+            count = run(args)
     except (ToolError, OSError) as error:
         return fail(TOOL, error)
     except KeyboardInterrupt:  # the staged bag is removed on the way out

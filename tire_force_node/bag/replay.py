@@ -46,7 +46,8 @@ from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy
 from rclpy.signals import SignalHandlerOptions
 from tire_force_node import conversion
 from tire_force_node.bag import topics
-from tire_force_node.bag.errors import BagError, fail, interrupted, ToolError, warn
+from tire_force_node.bag.errors import (BagError, fail, interrupted, sigterm_as_interrupt,
+                                        ToolError, warn)
 from tire_force_node.bag.options import finite, namespace, node_name, ToolParser
 from tire_force_node.bag.progress import progress
 from tire_force_node.bag.store import (atomic_directory, BagReader, BagWriter,
@@ -604,7 +605,8 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     if 'ROS_DOMAIN_ID' not in os.environ:
         warn(TOOL, 'ROS_DOMAIN_ID is not set: using domain 0, shared with other ROS users')
     try:
-        stats = run(args)
+        with sigterm_as_interrupt():
+            stats = run(args)
     except (BagError, ToolError, OSError) as error:
         return fail(TOOL, error)
     except KeyboardInterrupt:  # run() has stopped the node and removed a partial OUT
