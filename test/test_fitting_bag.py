@@ -2,7 +2,7 @@
 
 import csv
 
-from bag_test_utils import load, slip, T0, write_messages
+from bag_test_utils import load, NS, slip, T0, wheel_messages, write_messages
 import pytest
 from tire_force_node import conversion
 from tire_force_node.bag import compare, make_bag, topics
@@ -102,3 +102,34 @@ def test_fitted_yaml_is_a_compare_variant(drive_bags, tmp_path):
                 for row in csv.DictReader(stream) if row['scope'] == 'all'}
     for component in ('fx', 'fy'):
         assert rmse[('fitted', component)] < 0.5 * rmse[('modified_dugoff', component)]
+
+
+def velocity_gap_bag(path):
+    """front_left slips 0.1 s apart for 1 s, a W/velocity of 20 m/s with the first only."""
+    messages = wheel_messages('front_left', [(T0 + k * NS // 10, -0.05, 0.02, 4000.0,
+                                              20.0 if k == 0 else None) for k in range(10)])
+    messages += [('/front_left/measured_force', topics.WRENCH_STAMPED, T0 + k * NS // 10,
+                  conversion.build_wrench_stamped(MESSAGES, T0 + k * NS // 10, 'front_left',
+                                                  -1500.0, -700.0, 4000.0, 0.0))
+                 for k in range(10)]
+    return str(write_messages(path, 'sqlite3', messages))
+
+
+def test_bag_velocity_timeout_decides_which_slips_take_the_speed_option(tmp_path):
+    bag = velocity_gap_bag(tmp_path / 'gap')
+    # The node's default 0.5 s: the velocity serves the slips up to 0.5 s after it.
+    assert read_bags([bag]).speed.tolist() == [20.0] * 6 + [15.0] * 4
+    args = cli.build_parser().parse_args(['--model', 'dugoff', '--bag', bag, '-o', 'x.yaml',
+                                          '--velocity-timeout', '0.25', '--speed', '12'])
+    assert cli.load_data(args).speed.tolist() == [20.0] * 3 + [12.0] * 7
+
+
+@pytest.mark.parametrize('option', ['--velocity-timeout', '--load-timeout'])
+@pytest.mark.parametrize('value', ['-0.1', 'nan', 'inf'])
+def test_bag_timeouts_out_of_range_are_usage_errors(tmp_path, capsys, option, value):
+    with pytest.raises(SystemExit) as stop:
+        cli.main(['--model', 'dugoff', '--bag', 'b', '-o', str(tmp_path / 'x.yaml'), option,
+                  value])
+    assert stop.value.code == 2
+    assert f"argument {option}: must be a finite number >= 0 s, got '{value}'" \
+        in capsys.readouterr().err

@@ -18,23 +18,20 @@ import numpy as np
 from tire_force_node.bag.comparison import load_bag, MEASURED
 from tire_force_node.fitting.data import FitData, FitDataError, INPUTS, make_fit_data
 
-#: Fallbacks of the node's parameters used to pair inputs when a bag does not record them.
-DEFAULT_SPEED = 15.0
-DEFAULT_LOAD_TIMEOUT = 0.1
-DEFAULT_VELOCITY_TIMEOUT = 0.5
-
 
 def read_bags(paths: Sequence[str], namespace: str = '',
-              wheels: Optional[Sequence[str]] = None, speed: float = DEFAULT_SPEED,
-              load_timeout: float = DEFAULT_LOAD_TIMEOUT,
-              velocity_timeout: float = DEFAULT_VELOCITY_TIMEOUT) -> FitData:
+              wheels: Optional[Sequence[str]] = None, speed: Optional[float] = None,
+              load_timeout: Optional[float] = None,
+              velocity_timeout: Optional[float] = None) -> FitData:
     """
     Return the samples and measured forces of ``wheels`` (default: all found) in the bags.
 
     ``speed`` (m/s) stands in for a missing ``W/velocity`` or one more than
     ``velocity_timeout`` (s) older than the slip, and ``load_timeout`` (s) makes a slip
-    without a fresh load stale, as the node's parameters of those names. Raises
-    ``tire_force_node.bag.errors.BagError`` naming the file and topic, or ``FitDataError``.
+    without a fresh load stale, as the node's parameters of those names (None: the node's
+    defaults; a bag made by the replay records the node's own, which are used instead, as
+    in ``tire_force_compare``). Raises ``tire_force_node.bag.errors.BagError`` naming the
+    file and topic, or ``FitDataError``.
     """
     columns: Dict[str, List[np.ndarray]] = {name: [] for name in INPUTS + ('fx', 'fy')}
     stale = unmatched = 0
@@ -58,8 +55,7 @@ def read_bags(paths: Sequence[str], namespace: str = '',
                 used_wheels.append(wheel)
     if not any(part.size for part in columns['normal_load']):
         raise FitDataError(f'{", ".join(map(str, paths))}: no slip message with a fresh load '
-                           f'(load_timeout {load_timeout:g} s) in wheels '
-                           f'{", ".join(used_wheels)}')
+                           f'in wheels {", ".join(used_wheels)}')
     source = (f'bag {", ".join(map(str, paths))} (wheels {", ".join(used_wheels)}, '
               'measured W/measured_force)')
     data = make_fit_data(source, {name: np.concatenate(parts)

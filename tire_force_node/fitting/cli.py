@@ -23,7 +23,9 @@ from typing import Any, Callable, Dict, List, Optional, Sequence, Tuple
 
 from tire_force_node import paper
 from tire_force_node.atomic_write import write_text
+from tire_force_node.bag import comparison as comparing
 from tire_force_node.bag.errors import BagError
+from tire_force_node.bag.options import finite
 from tire_force_node.fitting.bag_source import read_bags
 from tire_force_node.fitting.data import (FitData, FitDataError, read_csv, reference_model,
                                           reference_sweep, SWEEPS)
@@ -95,10 +97,16 @@ def build_parser() -> argparse.ArgumentParser:
                         help='topic namespace of the bags (default: none)')
     source.add_argument('--wheels', type=_names, metavar='A,B,...',
                         help='wheels of the bags to fit (default: every wheel found)')
-    source.add_argument('--load-timeout', type=float, default=0.1, metavar='SECONDS',
-                        help='bags: a slip without a load stamped within this many s '
-                        'before it is stale, as the node parameter load_timeout '
-                        '(default: %(default)g)')
+    source.add_argument('--load-timeout', type=finite(0.0, 's'), metavar='SECONDS',
+                        help='bags: a slip without a load stamped within this many s of it '
+                        'is stale, as the node parameter load_timeout (default: '
+                        f'{comparing.DEFAULT_LOAD_TIMEOUT:g}); a bag made by '
+                        "tire_force_replay records the node's own, which is used instead")
+    source.add_argument('--velocity-timeout', type=finite(0.0, 's'), metavar='SECONDS',
+                        help='bags: a W/velocity stamped more than this many s from a slip '
+                        'gives it the --speed instead, as the node parameter '
+                        f'velocity_timeout (default: {comparing.DEFAULT_VELOCITY_TIMEOUT:g}); '
+                        "a replayed bag records the node's own, used instead")
     params = parser.add_argument_group('parameters')
     params.add_argument('--start', metavar='FILE',
                         help='start values from a params YAML file of the same model '
@@ -148,7 +156,7 @@ def load_data(args: argparse.Namespace) -> FitData:
         return read_csv(args.csv)
     if args.bag:
         return read_bags(args.bag, args.namespace, args.wheels, args.speed,
-                         args.load_timeout)
+                         args.load_timeout, args.velocity_timeout)
     label, model = reference_model(args.reference)
     if args.reference_set:
         model = with_settings(model, args.reference_set, '--reference-set')
