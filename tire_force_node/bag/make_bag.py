@@ -21,6 +21,7 @@ from tire_force_node.bag import scenarios, topics
 from tire_force_node.bag.errors import fail, interrupted, sigterm_as_interrupt, ToolError
 from tire_force_node.bag.options import finite, integer, namespace, ToolParser, wheel_list
 from tire_force_node.bag.progress import progress
+from tire_force_node.bag.samples import WheelSamples
 from tire_force_node.bag.store import (atomic_directory, BagWriter, check_output_dir,
                                        MESSAGES, serialize, STORAGES)
 from tire_force_node.models import make_model, MODEL_NAMES
@@ -28,7 +29,7 @@ from tire_force_node.models import make_model, MODEL_NAMES
 TOOL = 'tire_force_make_bag'
 
 
-def measured_forces(series: scenarios.WheelSeries, model_name: str, noise: float,
+def measured_forces(series: WheelSamples, model_name: str, noise: float,
                     rng: np.random.Generator) -> np.ndarray:
     """Return an N x 4 array (Fx, Fy, Fz, Mz): ``model_name``'s forces plus noise on Fx, Fy."""
     model = make_model(model_name)
@@ -40,7 +41,7 @@ def measured_forces(series: scenarios.WheelSeries, model_name: str, noise: float
     return noisy
 
 
-def write_bag(out: Path, wheel_series: Sequence[scenarios.WheelSeries], storage: str,
+def write_bag(out: Path, wheel_series: Sequence[WheelSamples], storage: str,
               namespace: str = '', velocity: bool = True, measured: Optional[str] = None,
               noise: float = 0.0, seed: int = 0) -> int:
     """Write the bag ``out`` (which must not exist) and return its number of messages."""
@@ -67,7 +68,7 @@ def write_bag(out: Path, wheel_series: Sequence[scenarios.WheelSeries], storage:
     return total
 
 
-def _message(kind: str, series: scenarios.WheelSeries, index: int,
+def _message(kind: str, series: WheelSamples, index: int,
              truth: Optional[np.ndarray]) -> object:
     """Build one message of ``kind`` for sample ``index`` with the shared conversion."""
     stamp, frame = int(series.stamp[index]), series.wheel

@@ -16,12 +16,12 @@ noise is added to every input.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
 import math
 from typing import Callable, Dict, List, Sequence
 
 import numpy as np
 from tire_force_node import paper
+from tire_force_node.bag.samples import WheelSamples
 from tire_force_node.conversion import NS_PER_S
 
 #: First stamp of every synthetic bag, s (a plausible wall-clock time).
@@ -49,19 +49,6 @@ MAX_BRAKING_S = 2.6
 NOISE = {'slip_ratio': 0.001, 'slip_angle': 0.0015, 'normal_load': 30.0, 'speed': 0.05}
 
 
-@dataclass(frozen=True)
-class WheelSeries:
-    """One wheel's inputs over time (SI units; stamps in integer ns)."""
-
-    wheel: str
-    stamp: np.ndarray
-    slip_ratio: np.ndarray
-    slip_angle: np.ndarray
-    camber: np.ndarray
-    normal_load: np.ndarray
-    speed: np.ndarray
-
-
 def sample_stamps(rate: float, duration: float) -> np.ndarray:
     """Return the stamps (int ns) of ``duration`` s sampled at ``rate`` Hz."""
     count = int(math.floor(duration * rate + 1e-9))
@@ -71,7 +58,7 @@ def sample_stamps(rate: float, duration: float) -> np.ndarray:
 
 
 def paper_sweeps(wheels: Sequence[str], rate: float, duration: float,
-                 seed: int) -> List[WheelSeries]:
+                 seed: int) -> List[WheelSamples]:
     """Return the paper's braking and cornering sweeps at each load (no noise; seed unused)."""
     stamp = sample_stamps(rate, duration)
     segment = np.minimum(np.arange(stamp.size) * 2 * len(paper.LOADS) // stamp.size,
@@ -89,7 +76,7 @@ def paper_sweeps(wheels: Sequence[str], rate: float, duration: float,
         else:
             alpha[where] = np.radians(paper.MAX_SLIP_ANGLE_DEG) * sweep
     speed = np.full(stamp.size, paper.SPEED)
-    return [WheelSeries(wheel, stamp, kappa, alpha, np.zeros(stamp.size), load, speed)
+    return [WheelSamples(wheel, stamp, kappa, alpha, np.zeros(stamp.size), load, speed)
             for wheel in wheels]
 
 
@@ -100,7 +87,7 @@ def _ramp(time: np.ndarray, start: float, rise: float, hold: float) -> np.ndarra
     return step(time - start) * (1.0 - step(time - start - rise - hold))
 
 
-def drive(wheels: Sequence[str], rate: float, duration: float, seed: int) -> List[WheelSeries]:
+def drive(wheels: Sequence[str], rate: float, duration: float, seed: int) -> List[WheelSamples]:
     """Return the four wheels' inputs of braking in a left turn (front_left first)."""
     if len(wheels) != 4:
         raise ValueError(f'the drive scenario has 4 wheels (front left, front right, rear '
@@ -138,10 +125,10 @@ def drive(wheels: Sequence[str], rate: float, duration: float, seed: int) -> Lis
         noisy = {name: value + rng.normal(0.0, NOISE[name], stamp.size)
                  for name, value in (('slip_ratio', kappa), ('slip_angle', alpha),
                                      ('normal_load', load), ('speed', speed))}
-        series.append(WheelSeries(wheel, stamp, camber=np.zeros(stamp.size), **noisy))
+        series.append(WheelSamples(wheel, stamp, camber=np.zeros(stamp.size), **noisy))
     return series
 
 
-SCENARIOS: Dict[str, Callable[..., List[WheelSeries]]] = {'paper': paper_sweeps,
-                                                          'drive': drive}
+SCENARIOS: Dict[str, Callable[..., List[WheelSamples]]] = {'paper': paper_sweeps,
+                                                           'drive': drive}
 DEFAULT_DURATION = {'paper': 30.0, 'drive': 20.0}
