@@ -22,10 +22,11 @@ from __future__ import annotations
 import struct
 from typing import Dict, Tuple
 
-#: Encapsulation of what :func:`write_stamped` writes: little-endian plain CDR.
+#: Encapsulation of what :meth:`StampedWriter.write` writes: little-endian plain CDR.
 CDR_LE_HEADER = b'\x00\x01\x00\x00'
-_HEAD = {b'\x00\x01': struct.Struct('<iII'), b'\x00\x00': struct.Struct('>iII')}
-_FLOAT64 = {b'\x00\x01': '<', b'\x00\x00': '>'}
+#: struct byte order of each plain CDR representation (the first two encapsulation bytes).
+_BYTE_ORDER = {b'\x00\x01': '<', b'\x00\x00': '>'}
+_HEAD = {kind: struct.Struct(order + 'iII') for kind, order in _BYTE_ORDER.items()}
 _ENCAPSULATION = 4
 _HEAD_SIZE = 12  # sec, nanosec, string length
 _MAX_FRAMES = 64
@@ -57,7 +58,7 @@ def read_stamped(data: bytes, first: int, count: int) -> Tuple[int, int, Tuple[f
     if length == 0 or start + 8 * count > len(data):
         raise MalformedMessage(f'{len(data)} bytes with a frame_id of {length} bytes: '
                                f'too short for {first + count} float64 fields')
-    return sec, nanosec, struct.unpack_from(f'{_FLOAT64[kind]}{count}d', data, start)
+    return sec, nanosec, struct.unpack_from(f'{_BYTE_ORDER[kind]}{count}d', data, start)
 
 
 def _fields_offset(string_length: int) -> int:

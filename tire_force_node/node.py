@@ -16,15 +16,15 @@ For each wheel W of the parameter ``wheels``, relative to the node's namespace:
 Inputs are taken and outputs sent as serialized bytes (:mod:`tire_force_node.cdr`, read
 and written by :mod:`tire_force_node.conversion`): rclpy's message objects cost more than
 the rest of a message's handling. ``/diagnostics`` gets one status per wheel at 1 Hz,
-with the peers that cannot exchange messages with the wheel's topics (one wheel checked
-per period, in turn)
-(:mod:`tire_force_node.endpoint_check`, which is why the endpoints have no rclpy QoS
-event handlers). The node knows no model's equations: it is generic over
-:data:`tire_force_node.models.MODEL_CLASSES` (see :mod:`tire_force_node.ros_parameters`).
-Parameter sets are validated as a whole in the on-set callback, which builds the new
-immutable :class:`NodeState`; it replaces the old one in the post-set callback, once
-rclpy has accepted the set. Messages and parameter services
-run in one SingleThreadedExecutor, so a message sees either the old or the new state.
+with the peers that cannot exchange messages with the wheel's topics, one wheel checked
+per period in turn (:mod:`tire_force_node.endpoint_check`, which is why the endpoints
+have no rclpy QoS event handlers). The node knows no model's equations: it is generic
+over :data:`tire_force_node.models.MODEL_CLASSES` (see
+:mod:`tire_force_node.ros_parameters`). Parameter sets are validated as a whole in the
+on-set callback, which builds the new immutable :class:`NodeState`; it replaces the old
+one in the post-set callback, once rclpy has accepted the set. Messages and parameter
+services run in one SingleThreadedExecutor, so a message sees either the old or the new
+state.
 
 Accepted slips are queued with the state of their arrival and answered in batches (one
 vectorized model call per batch, :mod:`tire_force_node.batch`): when the batch holds

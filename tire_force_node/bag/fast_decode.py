@@ -27,9 +27,8 @@ import numpy as np
 from rosbags.interfaces import Nodetype
 from rosbags.rosbag2.storage_mcap import decompress
 from tire_force_node.bag.store import TYPESTORE
+from tire_force_node.cdr import CDR_LE_HEADER
 
-#: Little-endian plain CDR encapsulation header.
-CDR_LE = b'\x00\x01\x00\x00'
 _PRIMITIVES = {
     'bool': '<u1', 'byte': '<u1', 'char': '<u1', 'int8': '<i1', 'uint8': '<u1',
     'int16': '<i2', 'uint16': '<u2', 'int32': '<i4', 'uint32': '<u4',
@@ -63,7 +62,7 @@ def layout_of(msgtype: str, record: bytes) -> Layout:
 
     Raises ``NotFixedLayout`` for big-endian CDR, arrays, sequences or wide strings.
     """
-    if bytes(record[:4]) != CDR_LE:
+    if bytes(record[:4]) != CDR_LE_HEADER:
         raise NotFixedLayout(f'not little-endian plain CDR (header {bytes(record[:4])!r})')
     fields: Dict[str, Tuple[int, str]] = {}
     strings: List[Tuple[int, int]] = []
@@ -114,7 +113,7 @@ def decode_block(records: np.ndarray, layout: Layout,
     if count == 0:
         return {path: np.empty(0, np.dtype(layout.fields[path][1])) for path in paths}
     if not np.array_equal(records[:, :4], np.broadcast_to(
-            np.frombuffer(CDR_LE, np.uint8), (count, 4))):
+            np.frombuffer(CDR_LE_HEADER, np.uint8), (count, 4))):
         raise NotFixedLayout('a record is not little-endian plain CDR')
     for offset, length in layout.string_lengths:
         if np.any(_column(records, offset, '<u4') != length):
