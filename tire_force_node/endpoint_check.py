@@ -15,9 +15,11 @@ the ROS graph with :func:`mismatches`, the wheels in turn; what it finds goes to
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any, Iterable, List, Optional
+from typing import Any, Iterable, List, Optional, Union
 
+from rclpy.publisher import Publisher
 from rclpy.qos import qos_check_compatible, QoSCompatibility, QoSProfile
+from rclpy.subscription import Subscription
 from rclpy.topic_endpoint_info import TopicEndpointInfo
 
 
@@ -39,7 +41,7 @@ class OwnEndpoint:
     publisher: bool
 
 
-def own_endpoint(node: Any, entity: Any, publisher: bool) -> Optional[OwnEndpoint]:
+def own_endpoint(node: Any, entity: Union[Publisher, Subscription]) -> Optional[OwnEndpoint]:
     """
     Return the endpoint of ``node``'s rclpy ``Publisher`` or ``Subscription`` ``entity``.
 
@@ -47,6 +49,7 @@ def own_endpoint(node: Any, entity: Any, publisher: bool) -> Optional[OwnEndpoin
     "default" where the graph says infinite, which the compatibility check would take for
     a deadline. None while the graph does not show the endpoint yet.
     """
+    publisher = isinstance(entity, Publisher)
     expected = type_name(entity.msg_type)
     same_side = (node.get_publishers_info_by_topic if publisher
                  else node.get_subscriptions_info_by_topic)

@@ -404,12 +404,10 @@ class TireForceNode(Node):
         wheel = self._wheels[self._endpoint_checks % len(self._wheels)]
         self._endpoint_checks += 1
         lines: List[str] = []
-        for entity, publisher in ([(s, False) for s in wheel.subscriptions]
-                                  + [(p, True) for p in (wheel.force,
-                                                         *wheel.per_model.values())]):
+        for entity in (*wheel.subscriptions, wheel.force, *wheel.per_model.values()):
             endpoint = wheel.endpoints.get(entity)
             if endpoint is None:
-                endpoint = endpoint_check.own_endpoint(self, entity, publisher)
+                endpoint = endpoint_check.own_endpoint(self, entity)
                 if endpoint is None:
                     continue  # not in the graph yet
                 wheel.endpoints[entity] = endpoint
