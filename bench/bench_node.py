@@ -89,20 +89,18 @@ class Relay(Node):
         super().__init__('bench_relay', namespace=NAMESPACES['lean_relay' if lean
                                                              else 'relay'])
         inputs = qos_profile(input_depth)
-        events = ({'event_callbacks': SubscriptionEventCallbacks(use_default_callbacks=False)}
-                  if lean else {})
-        publisher_events = (
-            {'event_callbacks': PublisherEventCallbacks(use_default_callbacks=False)}
-            if lean else {})
+        # None: rclpy's default event handlers.
+        events = SubscriptionEventCallbacks(use_default_callbacks=False) if lean else None
+        publisher_events = PublisherEventCallbacks(use_default_callbacks=False) if lean else None
         for wheel in WHEELS:
             publisher = self.create_publisher(WrenchStamped, f'{wheel}/force', RELIABLE,
-                                              **publisher_events)
+                                              event_callbacks=publisher_events)
             self.create_subscription(WrenchStamped, f'{wheel}/load', lambda msg: None,
-                                     inputs, **events)
+                                     inputs, event_callbacks=events)
             self.create_subscription(Vector3Stamped, f'{wheel}/slip',
                                      lambda msg, p=publisher: p.publish(
                                          WrenchStamped(header=msg.header)),
-                                     inputs, **events)
+                                     inputs, event_callbacks=events)
 
 
 def qos_profile(input_depth: int) -> QoSProfile:
