@@ -32,6 +32,8 @@ setup(
     extras_require={
         'ros': requirements('requirements-ros.txt'),
         'test': requirements('requirements-test.txt'),
+        # Many bags on a Dask distributed cluster (tire_force_compare --scheduler).
+        'fleet': ['dask[distributed]>=2023.1'],
     },
     zip_safe=True,
     maintainer='tire_force_node maintainers',

@@ -4,14 +4,16 @@ from pathlib import Path
 
 import numpy as np
 from tire_force_node.bag import report
-from tire_force_node.bag.comparison import BagInputs, evaluate
+from tire_force_node.bag.comparison import BagInputs, summarize
 from tire_force_node.bag.samples import WheelSamples
+from tire_force_node.bag.summary import merge_results
 from tire_force_node.models import make_model
 
 MODELS = ('dugoff', 'modified_dugoff', 'mf61')
 
 
-def comparison_of(slip_ratio, slip_angle, loads, wheels=('front_left',), models=MODELS):
+def comparison_of(slip_ratio, slip_angle, loads, wheels=('front_left',), models=MODELS,
+                  draw=True):
     """Return the comparison of ``models`` with the Magic Formula on these samples per wheel."""
     count = len(loads)
     samples = {wheel: WheelSamples(wheel, np.arange(count) * 10_000_000,
@@ -19,8 +21,9 @@ def comparison_of(slip_ratio, slip_angle, loads, wheels=('front_left',), models=
                                    np.zeros(count), np.asarray(loads, float),
                                    np.full(count, 15.0)) for wheel in wheels}
     bag = BagInputs(Path('bag'), list(wheels), samples)
-    return evaluate([bag], {name: make_model(name) for name in models}, 'magic_formula',
-                    make_model('magic_formula'))
+    result = summarize(bag, {name: make_model(name) for name in models}, 'magic_formula',
+                       make_model('magic_formula'), draw)
+    return result if not draw else merge_results([result])
 
 
 def figures_of(monkeypatch):
@@ -31,16 +34,17 @@ def figures_of(monkeypatch):
 
 
 def test_load_bands_without_samples_are_left_out(monkeypatch):
-    # Two loads: the tercile edges are 4000, 4333, 4667 and 5000 N; the middle band holds
-    # no sample, so there is no panel (and no median of nothing) for it.
+    # Two loads, one sample each: the samples' middles fall at 1/4 and 3/4 of them, in the
+    # first and last tercile; the middle band holds no sample, so there is no panel (and
+    # no mean of nothing) for it.
     comparison = comparison_of([-0.05, -0.2], [0.02, 0.1], [4000.0, 5000.0])
-    bands = report.load_bands(list(comparison.series.values()))
-    assert [list(band) for band in bands] == [[4000.0, 4000.0 + 1000.0 / 3],
-                                              [4000.0 + 2000.0 / 3, 5000.0]]
+    bands = report.load_bands(comparison.loads)
+    assert [band[:4] for band in bands] == [(4000.0, 4000.0, 4000.0, 15.0),
+                                            (5000.0, 5000.0, 5000.0, 15.0)]
     figures = figures_of(monkeypatch)
     report.plot_force_vs_slip(comparison, {'dugoff': make_model('dugoff')}, Path('f.png'))
     titles = [ax.get_title() for ax in figures[0].axes]
-    assert titles == ['Fz 4000–4333 N (curves at 4000 N)', 'Fz 4667–5000 N (curves at 5000 N)'] * 2
+    assert titles == ['Fz 4000–4000 N (curves at 4000 N)', 'Fz 5000–5000 N (curves at 5000 N)'] * 2
     report.plt.close(figures[0])
 
 
@@ -88,7 +92,9 @@ def test_legends_cover_no_data(monkeypatch):
     figures = figures_of(monkeypatch)
     models = {name: make_model(name) for name in MODELS}
     report.plot_force_vs_slip(comparison, models, Path('f.png'))
-    report.plot_time_series(comparison, Path('.'))
+    result = comparison_of(slip, 0.5 * slip, np.linspace(1000.0, 7000.0, 60), wheels,
+                           draw=False)
+    figures.append(report.time_series_figure(result, result.envelopes, result.start))
     report.plot_errors(comparison, Path('e.png'))
     assert len(figures) == 3
     for figure in figures:

@@ -5,24 +5,32 @@ Reads one or more bags (the node's input topics per wheel), evaluates each model
 ``--variant``, a parameter file as the node loads it) on every sample, and compares them
 with a reference: a model (default ``magic_formula``), ``measured`` (the ``W/measured_force``
 topic) or ``recorded`` (the node's ``W/force`` outputs). Writes ``report.md``,
-``metrics.csv``, ``metrics.json`` and PNG plots into ``--out``. When a bag holds the node's
-outputs, they are checked against the offline evaluation of the model that was active.
+``metrics.csv``, ``fleet.csv``, ``metrics.json`` and PNG plots into ``--out``. When a bag
+holds the node's outputs, they are checked against the offline evaluation of the model that
+was active. Several bags run in ``--workers`` processes or on a Dask cluster
+(``--scheduler``); each bag's finished tables wait in ``OUT.partial/`` until the report is
+written, so a re-run after an interruption or a failed bag redoes only what is missing.
 Needs no ROS installation (no rclpy).
 """
 
 from __future__ import annotations
 
 import argparse
+from dataclasses import dataclass
+from functools import lru_cache
+import os
 from pathlib import Path
 import sys
-from typing import Dict, List, Optional, Sequence, Tuple
+from typing import Any, Dict, List, Optional, Sequence, Tuple
 
-from tire_force_node.bag import comparison as comparing
+from tire_force_node.bag import comparison as comparing, topics
 from tire_force_node.bag.errors import (BagError, fail, interrupted, sigterm_as_interrupt,
                                         ToolError, warn)
-from tire_force_node.bag.options import finite, namespace, ToolParser, wheel_list
-from tire_force_node.bag.report import write_report
-from tire_force_node.bag.store import atomic_directory, check_output_dir
+from tire_force_node.bag.fleet import BagFailure, Part, ResultCache, run_each
+from tire_force_node.bag.options import finite, integer, namespace, ToolParser, wheel_list
+from tire_force_node.bag.report import time_series_png, write_report
+from tire_force_node.bag.store import atomic_directory, BagReader, check_output_dir
+from tire_force_node.bag.summary import BagResult, merge_parts, merge_results, Summary
 from tire_force_node.models import make_model, MODEL_NAMES, TireModel
 from tire_force_node.param_file import model_from_params_file, ParamsFileError
 
@@ -65,6 +73,16 @@ def parse_args(argv: Optional[Sequence[str]]) -> argparse.Namespace:
                         "replayed bag records the node's own, used instead as for --speed")
     parser.add_argument('--no-fast', action='store_true',
                         help='decode every message with the generic deserializer')
+    fleet = parser.add_mutually_exclusive_group()
+    fleet.add_argument('--workers', type=integer(1), default=os.cpu_count() or 1,
+                       metavar='N', help='bags compared at once in processes of this machine '
+                       '(default: the number of cores, %(default)s)')
+    fleet.add_argument('--scheduler', metavar='ADDRESS',
+                       help='send the bags to this Dask distributed scheduler, e.g. '
+                       'tcp://host:8786 (needs the [fleet] extra; the workers must see the '
+                       'bag paths)')
+    parser.add_argument('--fresh', action='store_true',
+                        help="ignore a previous run's finished bags in OUT.partial/")
     return parser.parse_args(argv)
 
 
@@ -108,44 +126,157 @@ def choose_models(args: argparse.Namespace) -> Tuple[Dict[str, TireModel], Optio
     return candidates, reference_model
 
 
-def run(args: argparse.Namespace) -> Tuple[comparing.Comparison, List[Path]]:
+#: A model as sent to a worker: (name, ((parameter, value), ...)); rebuilt there.
+ModelSpec = Tuple[str, Tuple[Tuple[str, Any], ...]]
+
+
+def model_spec(model: TireModel) -> ModelSpec:
+    """Return the picklable spec of ``model`` (its name and every parameter value)."""
+    return model.NAME, tuple(sorted(model.parameters.items()))
+
+
+@lru_cache(maxsize=None)
+def built(spec: ModelSpec) -> TireModel:
+    """Return the model of ``spec``, built once per process (a .tir file is read once)."""
+    return make_model(spec[0], **dict(spec[1]))
+
+
+@dataclass(frozen=True)
+class CompareTask:
+    """One bag's comparison, as sent to a worker: the settings and the models' specs."""
+
+    reference: str
+    models: Tuple[Tuple[str, ModelSpec], ...]
+    reference_model: Optional[ModelSpec]
+    namespace: str = ''
+    wheels: Optional[Tuple[str, ...]] = None
+    speed: Optional[float] = None
+    load_timeout: Optional[float] = None
+    velocity_timeout: Optional[float] = None
+    fast: bool = True
+
+    def __call__(self, path: str, wheels: Optional[Tuple[str, ...]] = None) -> BagResult:
+        """Read the bag ``path`` (only ``wheels``: a part of it) and return its tables."""
+        whole = wheels is None
+        bag = comparing.load_bag(Path(path), self.reference, self.namespace,
+                                 self.wheels if whole else wheels, self.speed,
+                                 self.load_timeout, self.fast, self.velocity_timeout,
+                                 require_samples=whole)
+        models = {label: built(spec) for label, spec in self.models}
+        reference = built(self.reference_model) if self.reference_model else None
+        return comparing.summarize(bag, models, self.reference, reference, draw=whole)
+
+
+def plan_parts(paths: Sequence[str], args: argparse.Namespace) -> List[List[Part]]:
+    """
+    Return the work per bag: one part, or, with fewer bags than --workers, parts of wheels.
+
+    So one bag still uses every core of this machine; the parts' tables merge into exactly
+    the bag's own (``summary.merge_parts``).
+    """
+    per_bag = args.workers // len(paths)
+    if args.scheduler is not None or per_bag < 2:
+        return [[(path, None)] for path in paths]
+    plan: List[List[Part]] = []
+    for path in paths:
+        try:
+            with BagReader(path) as bag:
+                wheels = args.wheels or topics.wheels_in(list(bag.topics), args.namespace) \
+                    or list(topics.DEFAULT_WHEELS)
+        except BagError:
+            wheels = []  # the bag's own work reports it
+        count = min(per_bag, len(wheels))
+        # Runs of neighbouring wheels, so the parts put together keep the wheels' order.
+        plan.append([(path, tuple(wheels[i * len(wheels) // count:
+                                         (i + 1) * len(wheels) // count]))
+                     for i in range(count)] if count > 1 else [(path, None)])
+    return plan
+
+
+def whole_bag(group: Sequence[Any]) -> Any:
+    """Return a bag's result from its parts' (merged, figure drawn) or its first failure."""
+    failures = [o for o in group if isinstance(o, BagFailure)]
+    if failures or len(group) == 1:
+        return failures[0] if failures else group[0]
+    result = merge_parts(group)
+    if not result.samples:
+        return BagFailure(result.path, str(BagError(
+            result.path, f'{comparing.NO_SAMPLES} (see --load-timeout)')))
+    result.figure = time_series_png(result, result.envelopes, result.start)
+    result.envelopes = []
+    return result
+
+
+def _progress(done: int, total: int, path: str, what: str) -> None:
+    print(f'{TOOL}: [{done}/{total}] {Path(path).name}: {what}', file=sys.stderr, flush=True)
+
+
+def run(args: argparse.Namespace) -> Tuple[Summary, List[Path]]:
     """Run the comparison described by ``args``; return it and the files written."""
     models, reference_model = choose_models(args)
     out = args.out
     if out.exists() and out.is_dir() and not any(out.iterdir()):
         out.rmdir()  # an empty folder: nothing to keep
     check_output_dir(out, True, 'report.md', 'a comparison report')
-    bags = [comparing.load_bag(path, args.reference, args.namespace, args.wheels, args.speed,
-                               args.load_timeout, not args.no_fast, args.velocity_timeout)
-            for path in args.bags]
-    result = comparing.evaluate(bags, models, args.reference, reference_model)
-    for note in result.notes:
+    task = CompareTask(args.reference,
+                       tuple((label, model_spec(m)) for label, m in models.items()),
+                       model_spec(reference_model) if reference_model else None,
+                       args.namespace,
+                       tuple(args.wheels) if args.wheels else None, args.speed,
+                       args.load_timeout, args.velocity_timeout, not args.no_fast)
+    cache = ResultCache(out.with_name(out.name + '.partial'), task)
+    if args.fresh:
+        cache.remove()
+    paths = [str(path) for path in args.bags]
+    plan = plan_parts(paths, args)
+    done = iter(run_each(task, [part for parts in plan for part in parts], args.workers,
+                         args.scheduler, cache, _progress if len(paths) > 1 else None))
+    outcomes = [whole_bag([next(done) for _ in parts]) for parts in plan]
+    failed = [(o.path, o.error) for o in outcomes if isinstance(o, BagFailure)]
+    results = [o for o in outcomes if not isinstance(o, BagFailure)]
+    if not results:
+        raise ToolError('; '.join(error for _, error in failed) if len(failed) == 1 else
+                        f'every bag failed ({len(failed)}): ' +
+                        '; '.join(error for _, error in failed))
+    summary = merge_results(results, failed)
+    for note in summary.notes:
         warn(TOOL, note)
     curves = dict(models)
     if reference_model is not None:
         curves = {f'{args.reference} (reference)': reference_model, **curves}
     with atomic_directory(out) as staging:
-        written = write_report(result, curves, staging)
-    return result, [out / path.name for path in written]
+        written = write_report(summary, curves, staging)
+    if not failed:
+        cache.remove()  # the report holds everything now
+    return summary, [out / path.name for path in written]
 
 
 def main(argv: Optional[Sequence[str]] = None) -> int:
-    """Run the tool; return the process exit code."""
+    """Run the tool; return the process exit code (1 if any bag failed)."""
     args = parse_args(argv)
     try:
         with sigterm_as_interrupt():
-            result, written = run(args)
+            summary, written = run(args)
     except (BagError, ToolError, ParamsFileError, OSError, ValueError) as error:
         return fail(TOOL, error)
     except KeyboardInterrupt:  # the staged report is removed on the way out
         return interrupted(TOOL)
-    for check in result.recorded_checks:
+    for check in summary.recorded_checks:
         print(f'{Path(check["bag"]).name} {check["wheel"]}: {check["compared"]} node outputs '
               f'against {", ".join(check["models"])}: largest difference '
               f'{check["max_difference"]:.3g}')
     print(f'report: {written[0]}')
-    print(f'metrics: {written[1]} {written[2]}')
-    print('plots: ' + ' '.join(str(p) for p in written[3:]))
+    print(f'metrics: {written[1]} {written[2]} {written[3]}')
+    print('plots: ' + ' '.join(str(p) for p in written[4:]))
+    for bag, error in summary.failed:
+        fail(TOOL, ToolError(error))
+    if summary.failed:
+        return fail(TOOL, ToolError(
+            f'{len(summary.failed)} of {len(summary.failed) + len(summary.bags)} bags failed '
+            f"(listed above and in the report's Failed bags); the report covers the other "
+            f'{len(summary.bags)}; their results wait in '
+            f'{args.out.with_name(args.out.name + ".partial")}, so a re-run redoes only the '
+            'failed ones'))
     return 0
 
 

@@ -2,9 +2,10 @@
 The offline comparison: every model evaluated on a bag's recorded inputs, against a reference.
 
 ``load_bag`` reads one bag (inputs paired as the node pairs them, the reference topic, the
-node's recorded outputs and the replay's record of the active model); ``evaluate`` stacks
-the samples of all bags, evaluates each model once over all of them (vectorized) and
-computes the metrics per wheel and over all wheels. The reference is a model (any name or
+node's recorded outputs and the replay's record of the active model); ``summarize``
+evaluates each model once over each wheel's samples (vectorized) and returns the bag's
+small tables (``summary.BagResult``): error sums per wheel, linear-region counts, the
+plots' decimated data. The reference is a model (any name or
 variant), ``measured`` (``W/measured_force``) or ``recorded`` (the node's ``W/force``),
 matched to the samples by stamp. When the bag holds the node's outputs, they are checked
 against the offline evaluation of the model that was active at each stamp.
@@ -21,14 +22,21 @@ from typing import Any, Dict, List, Mapping, Optional, Sequence, Tuple
 import numpy as np
 from tire_force_node.bag import topics
 from tire_force_node.bag.decode import KINDS, read_topics, TOPIC_KINDS, TopicData
+from tire_force_node.bag.decimate import envelope, occupied_cells, SparseHistogram
 from tire_force_node.bag.errors import BagError
-from tire_force_node.bag.metrics import (component, COMPONENTS, error_stats,
-                                         linear_region)
+from tire_force_node.bag.metrics import component, COMPONENTS, ErrorSums, linear_region
+from tire_force_node.bag.peaks import PeakGrid, sample_grid
+from tire_force_node.bag.report import time_series_png
 from tire_force_node.bag.samples import match_stamps, pair_inputs, WheelSamples
 from tire_force_node.bag.store import BagReader, deserialize, reading
-from tire_force_node.models import ForceResult, make_model, MODEL_NAMES, TireModel
+from tire_force_node.bag.summary import (BagResult, ERROR_BIN, FORCE_CELL, load_bin, LoadBins,
+                                         SLIP_CELLS, WheelEnvelope)
+from tire_force_node.conversion import NS_PER_S
+from tire_force_node.models import make_model, MODEL_NAMES, TireModel
 
 MEASURED = 'measured'
+NO_SAMPLES = 'no usable samples: every slip message was excluded or has no load within ' \
+    'load_timeout'
 RECORDED = 'recorded'
 #: The node's defaults of its ``speed`` (m/s), ``load_timeout`` and ``velocity_timeout``
 #: (s) parameters.
@@ -116,7 +124,8 @@ def _node_setting(path: Path, name: str, given: Optional[float], recorded: Optio
 def load_bag(path: Path, reference: str, namespace: str = '',
              wheels: Optional[Sequence[str]] = None, speed: Optional[float] = None,
              load_timeout: Optional[float] = None, fast: bool = True,
-             velocity_timeout: Optional[float] = None) -> BagInputs:
+             velocity_timeout: Optional[float] = None,
+             require_samples: bool = True) -> BagInputs:
     """
     Read one bag for the comparison; raise ``BagError`` naming the file and topic.
 
@@ -125,7 +134,8 @@ def load_bag(path: Path, reference: str, namespace: str = '',
     (made by the replay) gives the node's own values, which take precedence: the pairing
     must follow what the node did; a note in ``notes`` says when a given value is not
     used. A record older than the node's ``velocity_timeout`` has none: it is paired as a
-    bag without a record.
+    bag without a record. ``require_samples``: raise ``BagError`` when no wheel has a
+    sample (off for a part of a bag's wheels: the whole bag is checked, ``NO_SAMPLES``).
     """
     with BagReader(path) as bag:
         found = topics.wheels_in(list(bag.topics), namespace)
@@ -169,136 +179,120 @@ def load_bag(path: Path, reference: str, namespace: str = '',
                                        topic(source))
         if topic('force') is not None:
             inputs.recorded[wheel] = topic('force')
-    if not any(len(samples) for samples in inputs.samples.values()):
-        raise BagError(path, 'no usable samples: every slip message was excluded or has no '
-                       f'load within load_timeout {load_timeout:g} s')
+    if require_samples and not any(len(samples) for samples in inputs.samples.values()):
+        raise BagError(path, f'{NO_SAMPLES} {load_timeout:g} s')
     return inputs
 
 
-@dataclass
-class WheelSeries:
-    """One wheel's samples from every bag, with each model's forces and the reference."""
-
-    wheel: str
-    bag: np.ndarray          # index into Comparison.bags, per sample
-    samples: WheelSamples
-    forces: Dict[str, ForceResult]
-    reference: Dict[str, np.ndarray]   # fx, fy, mz; NaN where a sample has none
-    has_reference: np.ndarray
-    linear: Dict[str, np.ndarray]
-    #: The node's recorded outputs (fx, fy, mz; NaN where none), if any bag has them.
-    node: Optional[Dict[str, np.ndarray]] = None
-
-
-@dataclass
-class Comparison:
-    """Everything the report shows."""
-
-    bags: List[Path]
-    reference: str
-    labels: List[str]
-    wheels: List[str]
-    series: Dict[str, WheelSeries]
-    rows: List[Dict[str, Any]]
-    recorded_checks: List[Dict[str, Any]]
-    notes: List[str]
-    records: Dict[str, List[ModelRecord]]
-
-
-def _stack(wheel: str, parts: Sequence[WheelSamples]) -> WheelSamples:
-    def cat(name: str) -> np.ndarray:
-        return np.concatenate([getattr(p, name) for p in parts])
-    return WheelSamples(wheel, cat('stamp'), cat('slip_ratio'), cat('slip_angle'),
-                        cat('camber'), cat('normal_load'), cat('speed'),
-                        sum(p.stale for p in parts))
-
-
-def _reference_forces(bags: Sequence[BagInputs], wheel: str, reference: str,
-                      reference_model: Optional[TireModel],
+def _reference_forces(bag: BagInputs, wheel: str, reference_model: Optional[TireModel],
                       samples: WheelSamples) -> Tuple[Dict[str, np.ndarray], np.ndarray]:
     """Return the reference (fx, fy, mz; NaN where none) and the mask of samples with one."""
     if reference_model is not None:
         forces = reference_model.forces(samples.slip_ratio, samples.slip_angle,
                                         samples.normal_load, samples.speed, samples.camber)
         return {c: component(forces, c) for c in COMPONENTS}, np.ones(len(samples), bool)
-    values = {c: [] for c in COMPONENTS}
-    for bag in bags:
-        if wheel not in bag.samples:
-            continue
-        index, data = bag.reference[wheel]
-        for name in COMPONENTS:
-            column = np.full(index.size, np.nan)
-            column[index >= 0] = data.values[name][index[index >= 0]]
-            values[name].append(column)
-    stacked = {name: np.concatenate(parts) for name, parts in values.items()}
-    return stacked, ~np.isnan(stacked['fx'])
+    index, data = bag.reference[wheel]
+    values = {}
+    for name in COMPONENTS:
+        values[name] = np.full(index.size, np.nan)
+        values[name][index >= 0] = data.values[name][index[index >= 0]]
+    return values, ~np.isnan(values['fx'])
 
 
-def evaluate(bags: Sequence[BagInputs], models: Mapping[str, TireModel],
-             reference: str, reference_model: Optional[TireModel] = None) -> Comparison:
-    """Evaluate ``models`` ({label: model}) on all bags' samples against ``reference``."""
-    wheels: List[str] = []
-    for bag in bags:
-        wheels.extend(w for w in bag.wheels if w not in wheels)
-    comparison = Comparison([b.path for b in bags], reference, list(models), wheels, {},
-                            [], [], [], {str(b.path): b.records for b in bags})
-    for wheel in wheels:
-        parts = [(i, b.samples[wheel]) for i, b in enumerate(bags) if wheel in b.samples]
-        samples = _stack(wheel, [p for _, p in parts])
-        bag_index = np.concatenate([np.full(len(p), i) for i, p in parts])
-        forces = {label: model.forces(samples.slip_ratio, samples.slip_angle,
-                                      samples.normal_load, samples.speed, samples.camber)
-                  for label, model in models.items()}
-        ref, has_ref = _reference_forces(bags, wheel, reference, reference_model, samples)
-        linear = {label: linear_region(models[label], forces[label], samples.normal_load,
-                                       samples.speed, samples.camber) for label in models}
-        comparison.series[wheel] = WheelSeries(wheel, bag_index, samples, forces, ref,
-                                               has_ref, linear, _node_outputs_of(bags, wheel))
-    comparison.rows = _rows(comparison)
-    comparison.recorded_checks = [check for bag in bags for check in recorded_check(bag)]
-    comparison.notes = _notes(bags, comparison)
-    return comparison
-
-
-def _node_outputs_of(bags: Sequence[BagInputs], wheel: str
-                     ) -> Optional[Dict[str, np.ndarray]]:
+def _node_outputs_of(bag: BagInputs, wheel: str) -> Optional[Dict[str, np.ndarray]]:
     """Return the node's recorded outputs per sample of ``wheel`` (NaN where none)."""
-    if not any(wheel in bag.recorded for bag in bags):
+    outputs = bag.recorded.get(wheel)
+    if outputs is None:
         return None
-    parts: Dict[str, List[np.ndarray]] = {c: [] for c in COMPONENTS}
-    for bag in bags:
-        if wheel not in bag.samples:
-            continue
+    samples = bag.samples[wheel]
+    index = match_stamps(samples, outputs)
+    columns = {}
+    for name in ('fx', 'fy'):
+        columns[name] = np.full(len(samples), np.nan)
+        columns[name][index >= 0] = outputs.values[name][index[index >= 0]]
+    return columns
+
+
+def _peak_grids(bag: BagInputs, models: Mapping[str, TireModel]) -> Dict[str, PeakGrid]:
+    """Return each model's peak grid over every wheel's samples of ``bag``."""
+    every = [s for s in bag.samples.values() if len(s)]
+    if not every:
+        return {}
+    inputs = [np.concatenate([getattr(s, n) for s in every])
+              for n in ('normal_load', 'speed', 'camber')]
+    grid = sample_grid(*inputs)
+    return {label: PeakGrid(model, grid) for label, model in models.items()}
+
+
+def summarize(bag: BagInputs, models: Mapping[str, TireModel], reference: str,
+              reference_model: Optional[TireModel] = None, draw: bool = True) -> BagResult:
+    """
+    Evaluate ``models`` ({label: model}) on ``bag`` against ``reference``; return the tables.
+
+    The wheels are done one after the other, so only one wheel's forces are held at once.
+    With ``draw`` the time-series figure is drawn, else its envelopes are returned (for a
+    bag done in parts: ``summary.merge_parts``).
+    """
+    labels = list(models)
+    grids = _peak_grids(bag, models)
+    sums: Dict[Tuple[str, str, str], ErrorSums] = {}
+    linear: Dict[Tuple[str, str], int] = {}
+    errors: Dict[Tuple[str, str], List[SparseHistogram]] = {
+        (label, f): [] for label in labels for f in ('fx', 'fy')}
+    cells: Dict[str, List[np.ndarray]] = {f: [] for f in SLIP_CELLS}
+    loads, envelopes = [], []
+    start = min((int(s.stamp[0]) for s in bag.samples.values() if len(s)), default=0)
+    stop = max((int(s.stamp[-1]) for s in bag.samples.values() if len(s)), default=0)
+    for wheel in bag.wheels:
         samples = bag.samples[wheel]
-        outputs = bag.recorded.get(wheel)
-        index = match_stamps(samples, outputs) if outputs is not None else \
-            np.full(len(samples), -1)
-        for name in COMPONENTS:
-            column = np.full(len(samples), np.nan)
-            if outputs is not None:
-                column[index >= 0] = outputs.values[name][index[index >= 0]]
-            parts[name].append(column)
-    return {name: np.concatenate(columns) for name, columns in parts.items()}
+        ref, has_ref = _reference_forces(bag, wheel, reference_model, samples)
+        every = bool(np.all(has_ref))
+        chosen = samples if every else samples.select(has_ref)
 
-
-def _rows(comparison: Comparison) -> List[Dict[str, Any]]:
-    """Return the metric rows: per wheel, then over all wheels, per model and component."""
-    rows = []
-    scopes = [(w, [w]) for w in comparison.wheels] + [('all', comparison.wheels)]
-    for scope, wheels in scopes:
-        for label in comparison.labels:
-            picked = [comparison.series[w] for w in wheels]
-            linear = np.concatenate([s.linear[label][s.has_reference] for s in picked])
+        def picked(values: np.ndarray, every: bool = every,
+                   has_ref: np.ndarray = has_ref) -> np.ndarray:
+            return values if every else values[has_ref]
+        time = (samples.stamp - start) / NS_PER_S
+        series: Dict[Tuple[str, str], np.ndarray] = {('reference', f): ref[f]
+                                                     for f in ('fx', 'fy')}
+        for label, model in models.items():
+            forces = model.forces(samples.slip_ratio, samples.slip_angle, samples.normal_load,
+                                  samples.speed, samples.camber)
+            inside = linear_region(model, forces, samples.normal_load, samples.speed,
+                                   samples.camber, grids.get(label))
+            linear[wheel, label] = int(np.count_nonzero(inside[has_ref]))
             for name in COMPONENTS:
-                model = np.concatenate([component(s.forces[label], name)[s.has_reference]
-                                        for s in picked])
-                ref = np.concatenate([s.reference[name][s.has_reference] for s in picked])
-                stats = error_stats(model, ref)
-                rows.append({'scope': scope, 'model': label, 'component': name,
-                             **stats.as_dict(),
-                             'linear_share': float(np.mean(linear)) if linear.size
-                             else math.nan})
-    return rows
+                sums[wheel, label, name] = ErrorSums.of(picked(component(forces, name)),
+                                                        picked(ref[name]))
+            for f in ('fx', 'fy'):
+                errors[label, f].append(SparseHistogram.of(
+                    picked(component(forces, f) - ref[f]), ERROR_BIN))
+                series[label, f] = component(forces, f)
+        node = _node_outputs_of(bag, wheel)
+        if node is not None and reference != RECORDED:
+            series.update({('node', f): node[f] for f in ('fx', 'fy')})
+        loads.append(LoadBins.of(chosen.normal_load, chosen.speed))
+        for f, (slip, width) in SLIP_CELLS.items():
+            cells[f].append(occupied_cells(load_bin(chosen.normal_load),
+                                           getattr(chosen, slip), width, ref[f][has_ref],
+                                           FORCE_CELL))
+        centres = None
+        columns = {}
+        for key, values in series.items():
+            centres, low, high = envelope(time, values, 0.0, (stop - start) / NS_PER_S)
+            columns[key] = (low, high)
+        envelopes.append(WheelEnvelope(wheel, centres, columns))
+    result = BagResult(str(bag.path), reference, labels, list(bag.wheels), sums, linear,
+                       recorded_check(bag), _notes(bag, reference), bag.records,
+                       {key: SparseHistogram.merge(parts) for key, parts in errors.items()},
+                       LoadBins.merge(loads),
+                       {f: np.unique(np.concatenate(parts)) for f, parts in cells.items()},
+                       envelopes=envelopes, start=start,
+                       samples=sum(len(s) for s in bag.samples.values()))
+    if draw:
+        result.figure = time_series_png(result, envelopes, start)
+        result.envelopes = []
+    return result
 
 
 def recorded_check(bag: BagInputs) -> List[Dict[str, Any]]:
@@ -362,23 +356,21 @@ def _best_single_model(samples: WheelSamples, got: Mapping[str, np.ndarray]
     return best[1], best[2]
 
 
-def _notes(bags: Sequence[BagInputs], comparison: Comparison) -> List[str]:
+def _notes(bag: BagInputs, reference: str) -> List[str]:
     """Return a line per thing the reader should know: options, exclusions, stale slips, gaps."""
-    notes = []
-    for bag in bags:
-        notes += bag.notes
-        for data in bag.topics.values():
-            if data.excluded:
-                notes.append(f'{bag.path}: topic {data.topic}: excluded {data.excluded} of '
-                             f'{data.total} messages ({data.reason})')
-        for wheel, samples in bag.samples.items():
-            if samples.stale:
-                notes.append(f'{bag.path}: wheel {wheel}: {samples.stale} slip messages '
-                             'without a fresh load (no sample, as the node would skip them)')
-            if wheel in bag.reference:
-                missing = int(np.count_nonzero(bag.reference[wheel][0] < 0))
-                if missing:
-                    notes.append(f'{bag.path}: wheel {wheel}: {missing} samples without a '
-                                 f'{comparison.reference} message of the same stamp (left '
-                                 'out of the errors)')
+    notes = list(bag.notes)
+    for data in bag.topics.values():
+        if data.excluded:
+            notes.append(f'{bag.path}: topic {data.topic}: excluded {data.excluded} of '
+                         f'{data.total} messages ({data.reason})')
+    for wheel, samples in bag.samples.items():
+        if samples.stale:
+            notes.append(f'{bag.path}: wheel {wheel}: {samples.stale} slip messages '
+                         'without a fresh load (no sample, as the node would skip them)')
+        if wheel in bag.reference:
+            missing = int(np.count_nonzero(bag.reference[wheel][0] < 0))
+            if missing:
+                notes.append(f'{bag.path}: wheel {wheel}: {missing} samples without a '
+                             f'{reference} message of the same stamp (left out of the '
+                             'errors)')
     return notes

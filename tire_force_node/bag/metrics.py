@@ -9,81 +9,96 @@ For each force component (Fx, Fy in N, Mz in N*m) over a set of samples:
 * the share of samples in the model's linear region: where the model's |Fx| and |Fy| are
   both at most half (``paper.LINEAR_SHARE``) of its own pure-slip peaks at that sample's
   load, speed and camber, the same 50 % rule as the paper's table.
+
+``ErrorSums`` holds what the errors need and nothing per sample (count, sum of squares,
+largest error, error at the peak), so the sums of several bags or wheels merge into the
+errors over all their samples, the same wherever each part was computed.
 """
 
 from __future__ import annotations
 
-from dataclasses import asdict, dataclass
+from dataclasses import dataclass
 import math
-from typing import Dict, Tuple
+from typing import Dict, Iterable, Optional
 
 import numpy as np
 from tire_force_node import paper
-from tire_force_node.models import ForceResult, MAX_SLIP_ANGLE, TireModel
+from tire_force_node.bag.peaks import PeakGrid, pure_slip_peaks, sample_grid
+from tire_force_node.models import ForceResult, TireModel
 
 COMPONENTS = ('fx', 'fy', 'mz')
-#: Slip grid of the pure-slip peak search: slip ratio -1..1, slip angle -PEAK_ANGLE..PEAK_ANGLE.
-PEAK_POINTS = 81
-PEAK_ANGLE = 0.6
-#: Samples per block of the peak search (bounds its memory to ~ block * points floats).
-PEAK_BLOCK = 16384
 
 
 @dataclass(frozen=True)
-class ErrorStats:
-    """Errors of one component over ``count`` samples (N, or N*m for Mz)."""
+class ErrorSums:
+    """Errors of one component over ``count`` samples (N, or N*m for Mz), mergeable."""
 
     count: int
-    rmse: float
+    sum_squares: float
     max_error: float
     error_at_peak: float
     reference_peak: float
 
+    @classmethod
+    def of(cls, model: np.ndarray, reference: np.ndarray) -> 'ErrorSums':
+        """Return the sums of ``model`` against ``reference`` (same-shape arrays)."""
+        if model.size == 0:
+            return EMPTY
+        error = model - reference
+        peak = int(np.argmax(np.abs(reference)))
+        return cls(int(model.size), float(np.dot(error, error)),
+                   float(max(error.max(), -error.min())), float(error[peak]),
+                   float(reference[peak]))
+
     def as_dict(self) -> Dict[str, float]:
-        """Return the fields by name."""
-        return asdict(self)
+        """Return count, rmse, max_error, error_at_peak and reference_peak by name."""
+        rmse = math.sqrt(self.sum_squares / self.count) if self.count else math.nan
+        return {'count': self.count, 'rmse': rmse, 'max_error': self.max_error,
+                'error_at_peak': self.error_at_peak, 'reference_peak': self.reference_peak}
 
 
-def error_stats(model: np.ndarray, reference: np.ndarray) -> ErrorStats:
-    """Return the errors of ``model`` against ``reference`` (same-shape arrays)."""
-    if model.size == 0:
-        return ErrorStats(0, math.nan, math.nan, math.nan, math.nan)
-    error = model - reference
-    peak = int(np.argmax(np.abs(reference)))
-    return ErrorStats(int(model.size), math.sqrt(float(np.mean(error * error))),
-                      float(np.max(np.abs(error))), float(error[peak]),
-                      float(reference[peak]))
+EMPTY = ErrorSums(0, 0.0, math.nan, math.nan, math.nan)
 
 
-def pure_slip_peaks(model: TireModel, normal_load: np.ndarray, speed: np.ndarray,
-                    camber: np.ndarray) -> Tuple[np.ndarray, np.ndarray]:
+def merge(parts: Iterable[ErrorSums]) -> ErrorSums:
     """
-    Return the model's pure-slip peaks (max |Fx| over kappa, max |Fy| over alpha) per sample.
+    Return the sums over all samples of ``parts``.
 
-    Searched on a grid of ``PEAK_POINTS`` slips (kappa -1..1 at alpha 0; alpha
-    -PEAK_ANGLE..PEAK_ANGLE rad at kappa 0) at each sample's load, speed and camber.
+    The sum of squares is added exactly rounded (``math.fsum``), so the result does not
+    depend on the order of the parts; the peak is the first part's of the largest |peak|.
     """
-    kappa = np.linspace(-1.0, 1.0, PEAK_POINTS)
-    alpha = np.linspace(-min(PEAK_ANGLE, MAX_SLIP_ANGLE), min(PEAK_ANGLE, MAX_SLIP_ANGLE),
-                        PEAK_POINTS)
-    peak_fx = np.empty(normal_load.size)
-    peak_fy = np.empty(normal_load.size)
-    for start in range(0, normal_load.size, PEAK_BLOCK):
-        part = slice(start, start + PEAK_BLOCK)
-        fz, u, gamma = (v[part, None] for v in (normal_load, speed, camber))
-        fx = model.forces(kappa[None, :], 0.0, fz, u, gamma).fx
-        fy = model.forces(0.0, alpha[None, :], fz, u, gamma).fy
-        peak_fx[part] = np.max(np.abs(fx), axis=1)
-        peak_fy[part] = np.max(np.abs(fy), axis=1)
-    return peak_fx, peak_fy
+    parts = [p for p in parts if p.count]
+    if not parts:
+        return EMPTY
+    peak = max(parts, key=lambda p: abs(p.reference_peak))  # max keeps the first of ties
+    return ErrorSums(sum(p.count for p in parts), math.fsum(p.sum_squares for p in parts),
+                     max(p.max_error for p in parts), peak.error_at_peak, peak.reference_peak)
 
 
 def linear_region(model: TireModel, forces: ForceResult, normal_load: np.ndarray,
-                  speed: np.ndarray, camber: np.ndarray) -> np.ndarray:
-    """Return the mask of samples in the model's linear region (see module)."""
-    peak_fx, peak_fy = pure_slip_peaks(model, normal_load, speed, camber)
+                  speed: np.ndarray, camber: np.ndarray,
+                  grid: Optional[PeakGrid] = None) -> np.ndarray:
+    """
+    Return the mask of samples in the model's linear region (see module).
+
+    The peaks come from a ``PeakGrid``; only the samples whose force lies within the grid's
+    error bound of the 50 % line get their peaks searched exactly, so the mask is the one
+    of ``pure_slip_peaks`` at every sample. ``grid`` (made over these samples or more, e.g.
+    all wheels of a bag) saves searching a grid per call.
+    """
     share = paper.LINEAR_SHARE
-    return (np.abs(forces.fx) <= share * peak_fx) & (np.abs(forces.fy) <= share * peak_fy)
+    if normal_load.size == 0:
+        return np.zeros(0, bool)
+    grid = grid or PeakGrid(model, sample_grid(normal_load, speed, camber))
+    peak_fx, peak_fy = grid.peaks(normal_load, speed, camber)
+    fx, fy = np.abs(forces.fx), np.abs(forces.fy)
+    unsure = ((np.abs(fx - share * peak_fx) <= share * grid.bound[0])
+              | (np.abs(fy - share * peak_fy) <= share * grid.bound[1]))
+    if np.any(unsure):
+        exact_fx, exact_fy = pure_slip_peaks(model, normal_load[unsure], speed[unsure],
+                                             camber[unsure])
+        peak_fx[unsure], peak_fy[unsure] = exact_fx, exact_fy
+    return (fx <= share * peak_fx) & (fy <= share * peak_fy)
 
 
 def component(forces: ForceResult, name: str) -> np.ndarray:

@@ -10,35 +10,45 @@ fitted together: one set of parameters for all of them.
 
 from __future__ import annotations
 
-from dataclasses import replace
+from dataclasses import dataclass, replace
 from pathlib import Path
-from typing import Dict, List, Optional, Sequence
+from typing import Dict, List, Optional, Sequence, Tuple
 
 import numpy as np
 from tire_force_node.bag.comparison import load_bag, MEASURED
+from tire_force_node.bag.fleet import BagFailure, Progress, run_each
 from tire_force_node.fitting.data import FitData, FitDataError, INPUTS, make_fit_data
 
+COLUMNS = INPUTS + ('fx', 'fy')
 
-def read_bags(paths: Sequence[str], namespace: str = '',
-              wheels: Optional[Sequence[str]] = None, speed: Optional[float] = None,
-              load_timeout: Optional[float] = None,
-              velocity_timeout: Optional[float] = None) -> FitData:
-    """
-    Return the samples and measured forces of ``wheels`` (default: all found) in the bags.
 
-    ``speed`` (m/s) stands in for a missing ``W/velocity`` or one more than
-    ``velocity_timeout`` (s) older than the slip, and ``load_timeout`` (s) makes a slip
-    without a fresh load stale, as the node's parameters of those names (None: the node's
-    defaults; a bag made by the replay records the node's own, which are used instead, as
-    in ``tire_force_compare``). Raises ``tire_force_node.bag.errors.BagError`` naming the
-    file and topic, or ``FitDataError``.
-    """
-    columns: Dict[str, List[np.ndarray]] = {name: [] for name in INPUTS + ('fx', 'fy')}
-    stale = unmatched = 0
-    used_wheels: List[str] = []
-    for path in paths:
-        bag = load_bag(Path(path), MEASURED, namespace, wheels, speed, load_timeout,
-                       velocity_timeout=velocity_timeout)
+@dataclass
+class BagColumns:
+    """One bag's fit samples (every wheel's, in wheel order) and what was left out."""
+
+    columns: Dict[str, np.ndarray]
+    wheels: List[str]
+    stale: int
+    unmatched: int
+    seconds: float = 0.0
+
+
+@dataclass(frozen=True)
+class FitBagTask:
+    """Reading one bag for the fit, as sent to a worker (the pairing settings)."""
+
+    namespace: str = ''
+    wheels: Optional[Tuple[str, ...]] = None
+    speed: Optional[float] = None
+    load_timeout: Optional[float] = None
+    velocity_timeout: Optional[float] = None
+
+    def __call__(self, path: str, wheels: Optional[Tuple[str, ...]] = None) -> BagColumns:
+        """Return the samples and measured forces of the bag ``path``."""
+        bag = load_bag(Path(path), MEASURED, self.namespace, wheels or self.wheels,
+                       self.speed, self.load_timeout, velocity_timeout=self.velocity_timeout)
+        columns: Dict[str, List[np.ndarray]] = {name: [] for name in COLUMNS}
+        stale = unmatched = 0
         for wheel in bag.wheels:
             samples = bag.samples[wheel]
             index, measured = bag.reference[wheel]
@@ -51,20 +61,56 @@ def read_bags(paths: Sequence[str], namespace: str = '',
                 columns[name].append(force)
             stale += samples.stale
             unmatched += int(np.count_nonzero(~found))
-            if wheel not in used_wheels:
-                used_wheels.append(wheel)
-    if not any(part.size for part in columns['normal_load']):
+        return BagColumns({name: np.concatenate(parts) for name, parts in columns.items()},
+                          list(bag.wheels), stale, unmatched)
+
+
+def read_bags(paths: Sequence[str], namespace: str = '',
+              wheels: Optional[Sequence[str]] = None, speed: Optional[float] = None,
+              load_timeout: Optional[float] = None,
+              velocity_timeout: Optional[float] = None, workers: int = 1,
+              scheduler: Optional[str] = None,
+              failures: Optional[List[BagFailure]] = None,
+              progress: Optional[Progress] = None) -> FitData:
+    """
+    Return the samples and measured forces of ``wheels`` (default: all found) in the bags.
+
+    ``speed`` (m/s) stands in for a missing ``W/velocity`` or one more than
+    ``velocity_timeout`` (s) older than the slip, and ``load_timeout`` (s) makes a slip
+    without a fresh load stale, as the node's parameters of those names (None: the node's
+    defaults; a bag made by the replay records the node's own, which are used instead, as
+    in ``tire_force_compare``). The bags are read in ``workers`` processes or on the Dask
+    cluster of ``scheduler`` (``fleet.run_each``), the samples put together in the bags'
+    order. A bag that cannot be read raises ``FitDataError`` naming the file and topic,
+    unless ``failures`` is a list: then it is appended there and the other bags are used.
+    """
+    task = FitBagTask(namespace, tuple(wheels) if wheels else None, speed, load_timeout,
+                      velocity_timeout)
+    outcomes = run_each(task, [(str(path), None) for path in paths], workers, scheduler,
+                        progress=progress)
+    failed = [o for o in outcomes if isinstance(o, BagFailure)]
+    read = [o for o in outcomes if not isinstance(o, BagFailure)]
+    if failed and (failures is None or not read):
+        raise FitDataError('; '.join(f.error for f in failed))
+    if failures is not None:
+        failures.extend(failed)
+    used_wheels = list(dict.fromkeys(w for bag in read for w in bag.wheels))
+    if not any(bag.columns['normal_load'].size for bag in read):
         raise FitDataError(f'{", ".join(map(str, paths))}: no slip message with a fresh load '
                            f'in wheels {", ".join(used_wheels)}')
-    source = (f'bag {", ".join(map(str, paths))} (wheels {", ".join(used_wheels)}, '
+    used = [str(path) for path, o in zip(paths, outcomes) if not isinstance(o, BagFailure)]
+    source = (f'bag {", ".join(used)} (wheels {", ".join(used_wheels)}, '
               'measured W/measured_force)')
-    data = make_fit_data(source, {name: np.concatenate(parts)
-                                  for name, parts in columns.items()})
+    data = make_fit_data(source, {name: np.concatenate([bag.columns[name] for bag in read])
+                                  for name in COLUMNS})
     notes = list(data.notes)
+    stale = sum(bag.stale for bag in read)
+    unmatched = sum(bag.unmatched for bag in read)
     if stale:
         notes.append(f'{stale} slip message(s) without a fresh load (no sample, as in the '
                      'node)')
     if unmatched:
         notes.append(f'{unmatched} sample(s) without a W/measured_force of the same stamp '
                      '(not fitted)')
+    notes += [f'left out (failed): {f.error}' for f in failed]
     return replace(data, notes=tuple(notes))

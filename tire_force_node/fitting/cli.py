@@ -24,8 +24,9 @@ from typing import Any, Callable, Dict, List, Optional, Sequence, Tuple
 from tire_force_node import paper
 from tire_force_node.atomic_write import write_text
 from tire_force_node.bag import comparison as comparing
-from tire_force_node.bag.errors import BagError
-from tire_force_node.bag.options import finite
+from tire_force_node.bag.errors import BagError, ToolError
+from tire_force_node.bag.fleet import BagFailure
+from tire_force_node.bag.options import finite, integer
 from tire_force_node.fitting.bag_source import read_bags
 from tire_force_node.fitting.data import (FitData, FitDataError, read_csv, reference_model,
                                           reference_sweep, SWEEPS)
@@ -107,6 +108,13 @@ def build_parser() -> argparse.ArgumentParser:
                         'gives it the --speed instead, as the node parameter '
                         f'velocity_timeout (default: {comparing.DEFAULT_VELOCITY_TIMEOUT:g}); '
                         "a replayed bag records the node's own, used instead")
+    fleet = source.add_mutually_exclusive_group()
+    fleet.add_argument('--workers', type=integer(1), default=os.cpu_count() or 1,
+                       metavar='N', help='bags: read this many at once in processes of this '
+                       'machine (default: the number of cores, %(default)s)')
+    fleet.add_argument('--scheduler', metavar='ADDRESS',
+                       help='bags: read them on this Dask distributed scheduler, e.g. '
+                       'tcp://host:8786 (the [fleet] extra); the fit itself runs here')
     params = parser.add_argument_group('parameters')
     params.add_argument('--start', metavar='FILE',
                         help='start values from a params YAML file of the same model '
@@ -150,13 +158,25 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
-def load_data(args: argparse.Namespace) -> FitData:
-    """Return the samples the arguments name."""
+def _progress(done: int, total: int, name: str, what: str) -> None:
+    print(f'{PROG}: [{done}/{total}] {name}: {what}', file=sys.stderr, flush=True)
+
+
+def load_data(args: argparse.Namespace,
+              failures: Optional[List[BagFailure]] = None) -> FitData:
+    """
+    Return the samples the arguments name.
+
+    Bags that cannot be read are added to ``failures`` and the others used (None: any
+    such bag is an error).
+    """
     if args.csv:
         return read_csv(args.csv)
     if args.bag:
         return read_bags(args.bag, args.namespace, args.wheels, args.speed,
-                         args.load_timeout, args.velocity_timeout)
+                         args.load_timeout, args.velocity_timeout, args.workers,
+                         args.scheduler, failures,
+                         _progress if len(args.bag) > 1 else None)
     label, model = reference_model(args.reference)
     if args.reference_set:
         model = with_settings(model, args.reference_set, '--reference-set')
@@ -195,9 +215,14 @@ def start_model(args: argparse.Namespace) -> TireModel:
     return with_settings(model, args.set, '--set')
 
 
-def run(args: argparse.Namespace) -> Tuple[FitResult, str]:
-    """Fit as the arguments say and write the outputs; return (result, report text)."""
-    data = load_data(args)
+def run(args: argparse.Namespace, failures: Optional[List[BagFailure]] = None
+        ) -> Tuple[FitResult, str]:
+    """
+    Fit as the arguments say and write the outputs; return (result, report text).
+
+    ``failures``: as for ``load_data``.
+    """
+    data = load_data(args, failures)
     model = start_model(args)
     free, notes = choose_free(model, data, args.free, args.fix)
     bounds = resolve_bounds(model, free, parse_bounds(args.bounds))
@@ -289,13 +314,20 @@ def _reason(error: OSError, target: Path) -> str:
 def main(argv: Optional[Sequence[str]] = None) -> int:
     """Run the tool; return the process exit code (0 ok, 1 failed, 2 bad usage)."""
     args = build_parser().parse_args(argv)
+    failures: List[BagFailure] = []
     try:
-        _, report = run(args)
-    except (BagError, FitError, FitDataError, ValueError, OSError) as error:
+        _, report = run(args, failures)
+    except (BagError, ToolError, FitError, FitDataError, ValueError, OSError) as error:
         print(f'{PROG}: error: {error}', file=sys.stderr)
         return 1
     print(report)
     print(f'wrote {args.output}', file=sys.stderr)
+    for failure in failures:
+        print(f'{PROG}: error: {failure.error}', file=sys.stderr)
+    if failures:
+        print(f'{PROG}: error: {len(failures)} of {len(args.bag)} bags failed and were left '
+              'out of the fit (listed above and in the report notes)', file=sys.stderr)
+        return 1
     return 0
 
 
