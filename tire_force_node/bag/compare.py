@@ -35,6 +35,8 @@ from tire_force_node.models import make_model, MODEL_NAMES, TireModel
 from tire_force_node.param_file import model_from_params_file, ParamsFileError
 
 TOOL = 'tire_force_compare'
+#: Messages from which a bag is worth splitting into wheel parts (~1 s of work per part).
+SPLIT_MESSAGES = 400_000
 
 
 def parse_args(argv: Optional[Sequence[str]]) -> argparse.Namespace:
@@ -171,8 +173,8 @@ def plan_parts(paths: Sequence[str], args: argparse.Namespace) -> List[List[Part
     """
     Return the work per bag: one part, or, with fewer bags than --workers, parts of wheels.
 
-    So one bag still uses every core of this machine; the parts' tables merge into exactly
-    the bag's own (``summary.merge_parts``).
+    So one long bag (``SPLIT_MESSAGES`` or more) still uses every core of this machine;
+    the parts' tables merge into exactly the bag's own (``summary.merge_parts``).
     """
     per_bag = args.workers // len(paths)
     if args.scheduler is not None or per_bag < 2:
@@ -183,6 +185,8 @@ def plan_parts(paths: Sequence[str], args: argparse.Namespace) -> List[List[Part
             with BagReader(path) as bag:
                 wheels = args.wheels or topics.wheels_in(list(bag.topics), args.namespace) \
                     or list(topics.DEFAULT_WHEELS)
+                if sum(bag.counts.values()) < SPLIT_MESSAGES:
+                    wheels = []
         except BagError:
             wheels = []  # the bag's own work reports it
         count = min(per_bag, len(wheels))

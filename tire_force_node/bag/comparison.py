@@ -21,8 +21,8 @@ from typing import Any, Dict, List, Mapping, Optional, Sequence, Tuple
 
 import numpy as np
 from tire_force_node.bag import topics
-from tire_force_node.bag.decode import KINDS, read_topics, TOPIC_KINDS, TopicData
 from tire_force_node.bag.decimate import envelope, occupied_cells, SparseHistogram
+from tire_force_node.bag.decode import KINDS, read_topics, TOPIC_KINDS, TopicData
 from tire_force_node.bag.errors import BagError
 from tire_force_node.bag.metrics import component, COMPONENTS, ErrorSums, linear_region
 from tire_force_node.bag.peaks import PeakGrid, sample_grid

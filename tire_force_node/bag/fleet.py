@@ -182,8 +182,8 @@ def _on_dask(task: Task, paths: Sequence[Part], todo: Sequence[int],
         raise ToolError("--scheduler needs Dask's distributed scheduler: "
                         "pip install 'tire_force_node[fleet]' (dask[distributed])") from None
     try:
-        client = Client(scheduler, timeout=os.environ.get('TIRE_FORCE_DASK_TIMEOUT', '30s'),
-                        set_as_default=False)
+        # The default client while it is open: distributed's as_completed needs one.
+        client = Client(scheduler, timeout=os.environ.get('TIRE_FORCE_DASK_TIMEOUT', '30s'))
     except (OSError, TimeoutError, ValueError) as error:
         raise ToolError(f'--scheduler {scheduler}: cannot connect: '
                         f'{" ".join(str(error).split())}') from None

@@ -129,8 +129,8 @@ class PeakGrid:
         # models) is dropped: its first node stands for every value.
         for number in range(len(self.axes)):
             if self.axes[number].size > 1 and all(
-                    np.array_equal(t, np.take(t, [0], axis=number).repeat(t.shape[number],
-                                                                           number))
+                    np.array_equal(t, np.repeat(np.take(t, [0], axis=number),
+                                                t.shape[number], number))
                     for t in self.tables):
                 self.axes[number] = self.axes[number][:1]
                 self.tables = [np.take(t, [0], axis=number) for t in self.tables]

@@ -280,10 +280,11 @@ def time_series_figure(result: BagResult, envelopes: Sequence[WheelEnvelope],
     wheels = list(envelopes)
     figure, axes = plt.subplots(len(wheels), 2, figsize=(12, 2.3 * len(wheels) + 1),
                                 squeeze=False, sharex=True, layout='constrained')
-    styles = {'reference': dict(color='black', linewidth=2.2, alpha=0.5,
-                                label=result.reference),
-              'node': dict(color='black', linestyle=':', linewidth=1.4,
-                           label='node output (W/force)')}
+    styles: Dict[str, Dict[str, Any]] = {
+        'reference': {'color': 'black', 'linewidth': 2.2, 'alpha': 0.5,
+                      'label': result.reference},
+        'node': {'color': 'black', 'linestyle': ':', 'linewidth': 1.4,
+                 'label': 'node output (W/force)'}}
     for row, wheel in enumerate(wheels):
         for column, force in enumerate(('fx', 'fy')):
             ax = axes[row][column]
@@ -291,7 +292,7 @@ def time_series_figure(result: BagResult, envelopes: Sequence[WheelEnvelope],
                 if (name, force) not in wheel.series:
                     continue
                 x, y = stroke(wheel.centres, *wheel.series[name, force])
-                ax.plot(x, y, '-', **styles.get(name, dict(linewidth=1.0, label=name)))
+                ax.plot(x, y, '-', **styles.get(name, {'linewidth': 1.0, 'label': name}))
             for record in result.records[1:]:
                 ax.axvline((record.from_stamp_ns - start) / NS_PER_S, color='red',
                            linestyle='--', linewidth=1.0)

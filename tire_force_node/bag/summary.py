@@ -62,8 +62,8 @@ class LoadBins:
     def merge(cls, parts: Sequence['LoadBins']) -> 'LoadBins':
         """Return the bins of all parts' samples (sums exactly rounded: order-free)."""
         bins = np.unique(np.concatenate([p.bins for p in parts]))
-        columns: Dict[str, List[Any]] = {n: [] for n in ('counts', 'load_sums', 'speed_sums',
-                                                          'lowest', 'highest')}
+        names = ('counts', 'load_sums', 'speed_sums', 'lowest', 'highest')
+        columns: Dict[str, List[Any]] = {n: [] for n in names}
         for k in bins:
             hits = [(p, int(np.searchsorted(p.bins, k))) for p in parts]
             hits = [(p, i) for p, i in hits if i < p.bins.size and p.bins[i] == k]
