@@ -178,3 +178,7 @@ def test_sparse_histograms_add_up_exactly():
     second = decimate.SparseHistogram.of(np.array([1.2, 5.0]), 1.0)
     merged = decimate.SparseHistogram.merge([first, second])
     assert merged.bins.tolist() == [-1, 0, 1, 5] and merged.counts.tolist() == [1, 2, 2, 1]
+    # Far-apart values (counted by sorting, not in a dense array) count the same way.
+    wide = decimate.SparseHistogram.of(np.array([0.5, 3e7, 0.2, -4e7]), 1.0)
+    assert wide.bins.tolist() == [-40_000_000, 0, 30_000_000]
+    assert wide.counts.tolist() == [1, 2, 1]

@@ -36,8 +36,10 @@ def envelope(time: np.ndarray, values: np.ndarray, start: float, stop: float,
     high = np.full(columns, -np.inf)
     finite = np.isfinite(values)
     if np.any(finite):
-        which, first = np.unique(column[finite], return_index=True)
-        kept = values[finite]
+        kept, column = values[finite], column[finite]
+        # The columns are sorted (time is): each run of one column is a group.
+        first = np.concatenate([[0], np.flatnonzero(np.diff(column)) + 1])
+        which = column[first]
         low[which] = np.minimum.reduceat(kept, first)
         high[which] = np.maximum.reduceat(kept, first)
     empty = ~np.isfinite(low)
@@ -62,9 +64,16 @@ class SparseHistogram:
     @classmethod
     def of(cls, values: np.ndarray, width: float) -> 'SparseHistogram':
         """Return the histogram of the finite ``values``."""
-        values = values[np.isfinite(values)]
-        bins, counts = np.unique(np.floor(values / width).astype(np.int64), return_counts=True)
-        return cls(width, bins, counts.astype(np.int64))
+        index = np.floor(values[np.isfinite(values)] / width).astype(np.int64)
+        if index.size == 0:
+            return cls(width, index, index.copy())
+        low = int(index.min())
+        if int(index.max()) - low > 4 * index.size:  # sparse: sort them
+            bins, counts = np.unique(index, return_counts=True)
+            return cls(width, bins, counts.astype(np.int64))
+        counts = np.bincount(index - low)  # dense: count in place, far faster
+        bins = np.flatnonzero(counts)
+        return cls(width, bins + low, counts[bins].astype(np.int64))
 
     @classmethod
     def merge(cls, parts: Iterable['SparseHistogram']) -> 'SparseHistogram':

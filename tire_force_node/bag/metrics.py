@@ -46,7 +46,8 @@ class ErrorSums:
             return EMPTY
         error = model - reference
         peak = int(np.argmax(np.abs(reference)))
-        return cls(int(model.size), float(np.dot(error, error)),
+        # einsum, not dot: no BLAS threads to wake for one sum.
+        return cls(int(model.size), float(np.einsum('i,i->', error, error)),
                    float(max(error.max(), -error.min())), float(error[peak]),
                    float(reference[peak]))
 
