@@ -41,7 +41,7 @@ setup(
     tests_require=['pytest'],
     entry_points={
         'console_scripts': [
-            'tire_force_paper = tire_force_node.paper_report:main',
+            'tire_force_paper = tire_force_node.paper.report:main',
             'tire_force_fit = tire_force_node.fitting.cli:main',
             'tire_force_node = tire_force_node.node:main',
             'tire_force_make_bag = tire_force_node.bag.make_bag:main',

@@ -52,7 +52,7 @@ from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 from rclpy.signals import SignalHandlerOptions
-from tire_force_node.node import run
+from tire_force_node.node.force_node import run
 
 WHEELS = ('front_left', 'front_right', 'rear_left', 'rear_right')
 NAMESPACES = {'node': '/bench/node', 'relay': '/bench/relay',

@@ -2,15 +2,14 @@
 
 from pathlib import Path
 import subprocess
-import sys
 
-from tire_force_node import conversion
 from tire_force_node.bag import decode, make_bag, scenarios, topics
 from tire_force_node.bag.store import BagWriter, MESSAGES, serialize
+from tire_force_node.common.share import executable
+from tire_force_node.messages import conversion
 
 NS = conversion.NS_PER_S
 T0 = scenarios.START_S * NS
-BIN = Path(sys.executable).parent
 
 
 def write_messages(path, storage, messages):
@@ -62,7 +61,7 @@ def make_drive_bag(path, storage='sqlite3', rate=50.0, duration=2.0, **options):
 
 def run_tool(name, *args, timeout=300):
     """Run console script ``name`` with ``args``; return the CompletedProcess (text)."""
-    return subprocess.run([str(BIN / name), *map(str, args)], capture_output=True,
+    return subprocess.run([str(executable(name)), *map(str, args)], capture_output=True,
                           text=True, timeout=timeout)
 
 

@@ -17,10 +17,11 @@ import rclpy
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 from rclpy.qos import QoSProfile, ReliabilityPolicy
+from tire_force_node.common.share import executable
 
 ROOT = Path(__file__).resolve().parents[1]
 CONFIG = ROOT / 'config' / 'tire_force_node.yaml'
-EXECUTABLE = Path(sys.executable).with_name('tire_force_node')
+EXECUTABLE = executable('tire_force_node')
 WHEELS = ('front_left', 'front_right', 'rear_left', 'rear_right')
 NS = 1_000_000_000
 #: Generous bound for DDS discovery and service answers on a loaded 2-core machine, s.

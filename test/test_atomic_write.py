@@ -5,7 +5,7 @@ import stat
 
 import pytest
 
-from tire_force_node.atomic_write import atomic_path, write_text
+from tire_force_node.common.atomic_write import atomic_path, write_text
 
 
 def test_written_file_has_ordinary_permissions(tmp_path):

@@ -11,10 +11,10 @@ from tire_force_node.bag import compare, topics
 from tire_force_node.bag.decode import TopicData
 from tire_force_node.bag.samples import pair_inputs
 from tire_force_node.bag.store import MESSAGES, STRING_CLASS
-from tire_force_node.conversion import build_wrench_stamped
+from tire_force_node.common.param_file import write_params_file
+from tire_force_node.messages.conversion import build_wrench_stamped
 from tire_force_node.models import make_model
-from tire_force_node.param_file import write_params_file
-from tire_force_node.wheel_inputs import WheelInputs
+from tire_force_node.node.wheel_inputs import WheelInputs
 
 # (kappa, alpha rad, Fz N, u m/s or None): small slips (linear), past the peak, cornering.
 SAMPLES = [(0.0, 0.0, 4000.0, 20.0), (-0.005, 0.0, 4000.0, None), (-0.3, 0.0, 6000.0, 10.0),

@@ -8,13 +8,14 @@ import signal
 import subprocess
 import time
 
-from bag_test_utils import BIN, make_drive_bag, NS, run_tool, slip, T0, wheel_messages, \
+from bag_test_utils import make_drive_bag, NS, run_tool, slip, T0, wheel_messages, \
     write_messages
 from node_test_utils import stop_process
 import numpy as np
 import pytest
 from tire_force_node.bag import decode, scenarios, topics
 from tire_force_node.bag.store import BagReader, deserialize
+from tire_force_node.common.share import executable
 from tire_force_node.models import make_model
 
 pytestmark = pytest.mark.ros
@@ -80,7 +81,7 @@ def attached_node(tmp_path):
     params.write_text('/**:\n  ros__parameters:\n    wheels: [front_left]\n'
                       '    velocity_timeout: 0.2\n'
                       '    model: dugoff\n    dugoff:\n      mu0: 0.9\n')
-    process = subprocess.Popen([str(BIN / 'tire_force_node'), '--ros-args', '-r',
+    process = subprocess.Popen([str(executable('tire_force_node')), '--ros-args', '-r',
                                 '__ns:=/car', '--params-file', str(params)],
                                stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     yield process
@@ -205,7 +206,7 @@ def test_ctrl_c_or_sigterm_stops_the_node_and_writes_no_bag(tmp_path, sig):
     # signal comes, once its staging folder for OUT exists.
     bag = make_drive_bag(tmp_path / 'drive', rate=50.0, duration=4.0)
     out = tmp_path / 'out'
-    replay = subprocess.Popen([str(BIN / 'tire_force_replay'), str(bag), str(out),
+    replay = subprocess.Popen([str(executable('tire_force_replay')), str(bag), str(out),
                                '--rate', '1'], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                               text=True)
     node = None

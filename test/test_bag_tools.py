@@ -14,7 +14,7 @@ from rclpy.validate_node_name import validate_node_name
 from tire_force_node.bag import (compare, comparison, decode, make_bag, options, replay,
                                  scenarios, topics)
 from tire_force_node.bag.store import BagReader
-from tire_force_node.ros_parameters import SETTINGS, WHEEL_NAME
+from tire_force_node.node.parameters import SETTINGS, WHEEL_NAME
 
 TOOLS = ('tire_force_make_bag', 'tire_force_replay', 'tire_force_compare')
 

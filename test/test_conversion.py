@@ -8,7 +8,7 @@ import pytest
 from rosbags.typesys import get_typestore, Stores
 from std_msgs.msg import Header
 
-from tire_force_node import conversion
+from tire_force_node.messages import conversion
 
 RCLPY = conversion.MessageClasses(time=Time, header=Header, vector3=Vector3, wrench=Wrench,
                                   wrench_stamped=WrenchStamped)

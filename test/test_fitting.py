@@ -7,13 +7,13 @@ import math
 import numpy as np
 import pytest
 from tire_force_node import paper
+from tire_force_node.common.param_file import model_from_params_file, write_params_file
 from tire_force_node.fitting import cli
 from tire_force_node.fitting.data import FitDataError, make_fit_data, read_csv
 from tire_force_node.fitting.problem import (_uncertainty, choose_free, fit, FitError,
                                              FitSettings, resolve_bounds)
 from tire_force_node.fitting.report import band_errors, load_bands
 from tire_force_node.models import make_model
-from tire_force_node.param_file import model_from_params_file, write_params_file
 
 CSV_HEADER = ('slip_ratio', 'slip_angle', 'normal_load', 'speed', 'fx', 'fy')
 

@@ -3,8 +3,8 @@
 import re
 
 import pytest
+from tire_force_node.common.param_file import write_params_file
 from tire_force_node.fitting import cli
-from tire_force_node.param_file import write_params_file
 
 #: A fit that takes well under a second: one parameter, a 21-point sweep.
 QUICK = ['--model', 'dugoff', '--reference', 'dugoff', '--reference-set', 'mu0=0.9',

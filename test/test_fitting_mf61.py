@@ -4,12 +4,12 @@ import math
 
 import numpy as np
 import pytest
+from tire_force_node.common.param_file import model_from_params_file
 from tire_force_node.fitting import cli
 from tire_force_node.fitting.data import reference_sweep
 from tire_force_node.fitting.problem import (_solver_bounds, choose_free, fit, FitError,
                                              resolve_bounds)
 from tire_force_node.models import make_model, Parameter
-from tire_force_node.param_file import model_from_params_file
 
 #: The van file's pressure range is a single value: PRESMIN = PRESMAX = 190000 Pa.
 VAN = 'van_185_80R14.tir'

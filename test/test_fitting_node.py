@@ -4,8 +4,8 @@ from node_test_utils import (NS, Probe, ros_context, start_node, stop_process, W
                              wrench_tuple)
 import pytest
 from rclpy.executors import SingleThreadedExecutor
+from tire_force_node.common.param_file import model_from_params_file
 from tire_force_node.fitting import cli
-from tire_force_node.param_file import model_from_params_file
 
 pytestmark = pytest.mark.ros
 

@@ -4,9 +4,9 @@ import math
 
 import numpy as np
 import pytest
-from tire_force_node.batch import clamped_inputs, evaluate, Sample
 from tire_force_node.models import make_model, MODEL_NAMES
 from tire_force_node.models.base import Parameter, TireModel
+from tire_force_node.node.batch import clamped_inputs, evaluate, Sample
 
 SAMPLES = [Sample(-0.1, 0.02, 4000.0, 15.0, 0.0), Sample(0.05, -0.1, 3000.0, 20.0, 0.01),
            Sample(-3.0, 2.0, 5000.0, 10.0, 0.0), Sample(0.0, 0.0, -100.0, 15.0, 0.0)]

@@ -25,11 +25,11 @@ from rclpy.parameter import Parameter
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from rosgraph_msgs.msg import Clock
 from std_msgs.msg import Float64
-from tire_force_node import batch
 from tire_force_node.models import make_model, MAX_SLIP_ANGLE, MODEL_CLASSES, MODEL_NAMES
 from tire_force_node.models.base import Parameter as Spec, TireModel
+from tire_force_node.node import batch
 from tire_force_node.node import TireForceNode
-from tire_force_node.ros_parameters import ParameterTable
+from tire_force_node.node.parameters import ParameterTable
 
 pytestmark = pytest.mark.ros
 

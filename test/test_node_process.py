@@ -16,7 +16,7 @@ import rclpy
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.qos import ReliabilityPolicy
 from tire_force_node.models import make_model, MODEL_NAMES
-from tire_force_node.ros_parameters import ParameterTable
+from tire_force_node.node.parameters import ParameterTable
 import yaml
 
 pytestmark = pytest.mark.ros

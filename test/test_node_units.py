@@ -5,17 +5,19 @@ from importlib import metadata
 import io
 import math
 from pathlib import Path
+import sys
 import xml.etree.ElementTree as ElementTree
 
 from diagnostic_msgs.msg import DiagnosticStatus
 import pytest
-from tire_force_node import config_file, node_arguments, share
-from tire_force_node.diagnostics import Throttle, wheel_level, wheel_status, WheelCounters
+from tire_force_node.common import share
 from tire_force_node.models import make_model, MODEL_CLASSES, MODEL_NAMES
-from tire_force_node.ros_parameters import (check_wheels, DEFAULT_WHEELS, frame_id_name,
-                                            model_parameter_descriptor, NODE_SETTINGS,
-                                            ParameterTable, setting_descriptor)
-from tire_force_node.wheel_inputs import WheelInputs
+from tire_force_node.node import arguments as node_arguments, config_file
+from tire_force_node.node.diagnostics import Throttle, wheel_level, wheel_status, WheelCounters
+from tire_force_node.node.parameters import (check_wheels, DEFAULT_WHEELS, frame_id_name,
+                                             model_parameter_descriptor, NODE_SETTINGS,
+                                             ParameterTable, setting_descriptor)
+from tire_force_node.node.wheel_inputs import WheelInputs
 import yaml
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -279,7 +281,7 @@ def peer(topic_type='geometry_msgs/msg/WrenchStamped', **qos):
 
 def test_endpoint_check_finds_wrong_types_and_incompatible_qos():
     from rclpy.qos import DurabilityPolicy as D, QoSProfile, ReliabilityPolicy as R
-    from tire_force_node.endpoint_check import mismatches, OwnEndpoint
+    from tire_force_node.node.endpoint_check import mismatches, OwnEndpoint
     best_effort_in = OwnEndpoint('/fl/load', 'geometry_msgs/msg/WrenchStamped',
                                  QoSProfile(depth=5, reliability=R.BEST_EFFORT), False)
     # A best-effort subscription matches reliable and best-effort publishers of its type.
@@ -330,7 +332,7 @@ def test_config_file_has_every_parameter_at_its_default(table):
     values = dict(_flatten(params))
     expected = dict(table.defaults(), use_sim_time=False)
     assert set(values) == set(expected), (
-        'regenerate: python -m tire_force_node.config_file config/tire_force_node.yaml')
+        'regenerate: python -m tire_force_node.node.config_file config/tire_force_node.yaml')
     for name, default in expected.items():
         assert values[name] == default and type(values[name]) is type(default), name
     lines = text.splitlines()
@@ -342,7 +344,7 @@ def test_config_file_has_every_parameter_at_its_default(table):
 
 def test_config_file_is_what_the_generator_writes():
     assert (ROOT / 'config' / 'tire_force_node.yaml').read_text() == config_file.render(), (
-        'regenerate: python -m tire_force_node.config_file config/tire_force_node.yaml')
+        'regenerate: python -m tire_force_node.node.config_file config/tire_force_node.yaml')
 
 
 def test_yaml_scalars_keep_their_type():
@@ -406,6 +408,33 @@ def test_share_directory_from_the_ament_index(monkeypatch, tmp_path):
     assert share.share_directory() == tmp_path / 'share' / 'tire_force_node'
 
 
+def test_executable_from_the_ament_index_first(monkeypatch, tmp_path):
+    # A colcon install puts console scripts in <prefix>/lib/<package>/, where ros2 run looks.
+    (tmp_path / 'share/ament_index/resource_index/packages').mkdir(parents=True)
+    (tmp_path / 'share/ament_index/resource_index/packages/tire_force_node').touch()
+    script = tmp_path / 'lib' / 'tire_force_node' / 'tire_force_node'
+    script.parent.mkdir(parents=True)
+    script.write_text('#!/bin/sh\n')
+    monkeypatch.setenv('AMENT_PREFIX_PATH', str(tmp_path))
+    script.chmod(0o644)  # not executable: skipped for the pip layout
+    assert share.executable('tire_force_node') == Path(sys.executable).with_name(
+        'tire_force_node')
+    script.chmod(0o755)
+    assert share.executable('tire_force_node') == script
+
+
+def test_executable_beside_python_then_path(monkeypatch, tmp_path):
+    monkeypatch.delenv('AMENT_PREFIX_PATH', raising=False)
+    assert share.executable('tire_force_replay') == Path(sys.executable).with_name(
+        'tire_force_replay')
+    (tmp_path / 'some_tool').write_text('#!/bin/sh\n')
+    (tmp_path / 'some_tool').chmod(0o755)
+    monkeypatch.setenv('PATH', str(tmp_path))
+    assert share.executable('some_tool') == tmp_path / 'some_tool'
+    with pytest.raises(FileNotFoundError, match='cannot find the no_such_tool executable'):
+        share.executable('no_such_tool')
+
+
 def test_readme_documents_every_node_parameter():
     text = (ROOT / 'README.md').read_text()
     section = text[text.index('## The node'):]
@@ -430,8 +459,9 @@ def test_package_xml_names_every_package_the_launch_file_imports():
     assert imported <= depends, sorted(imported - depends)
 
 
-NODE_MODULES = ('node', 'ros_parameters', 'batch', 'wheel_inputs', 'diagnostics',
-                'config_file', 'share', 'node_arguments', 'cdr', 'endpoint_check')
+NODE_MODULES = (*sorted(p.relative_to(ROOT / 'tire_force_node').with_suffix('').as_posix()
+                        for p in (ROOT / 'tire_force_node' / 'node').glob('[!_]*.py')),
+                'common/share', 'messages/cdr')
 
 
 def test_node_modules_define_nothing_unused():

@@ -5,7 +5,8 @@ import csv
 import numpy as np
 import pytest
 
-from tire_force_node import paper, paper_report
+from tire_force_node import paper
+from tire_force_node.paper import report as paper_report
 
 
 @pytest.fixture(scope='module')

@@ -3,10 +3,10 @@
 from pathlib import Path
 
 import pytest
+from tire_force_node.common.param_file import (model_from_params_file, model_parameters_from_file,
+                                               ParamsFileError, read_node_parameters,
+                                               write_params_file)
 from tire_force_node.models import make_model, MODEL_NAMES
-from tire_force_node.param_file import (model_from_params_file, model_parameters_from_file,
-                                        ParamsFileError, read_node_parameters,
-                                        write_params_file)
 import yaml
 
 

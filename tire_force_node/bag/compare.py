@@ -23,8 +23,8 @@ from tire_force_node.bag.errors import (BagError, fail, interrupted, sigterm_as_
 from tire_force_node.bag.options import finite, namespace, ToolParser, wheel_list
 from tire_force_node.bag.report import write_report
 from tire_force_node.bag.store import atomic_directory, check_output_dir
+from tire_force_node.common.param_file import model_from_params_file, ParamsFileError
 from tire_force_node.models import make_model, MODEL_NAMES, TireModel
-from tire_force_node.param_file import model_from_params_file, ParamsFileError
 
 TOOL = 'tire_force_compare'
 
@@ -49,7 +49,7 @@ def parse_args(argv: Optional[Sequence[str]]) -> argparse.Namespace:
                         help='topic namespace, e.g. /car (default: none)')
     parser.add_argument('--wheels', type=wheel_list,
                         help='comma-separated wheels (default: every W with a W/slip topic)')
-    # The node's own ranges (ros_parameters.SETTINGS): finite, >= 0.
+    # The node's own ranges (node.parameters.SETTINGS): finite, >= 0.
     parser.add_argument('--speed', type=finite(0.0, 'm/s'),
                         help="the node's speed parameter, m/s, for wheels without W/velocity "
                         f'(default {comparing.DEFAULT_SPEED:g}); a bag made by '

@@ -2,7 +2,7 @@
 Read the node's topics from a bag into numpy arrays, with the shared message conversion.
 
 Each topic kind (``slip``, ``load``, ``velocity``, ``force``) is read by the function of
-``tire_force_node.conversion`` the node uses, so a number here means exactly what it means
+``tire_force_node.messages.conversion`` the node uses, so a number here means exactly what it means
 live. Two paths give the same arrays:
 
 * the fast path (``fast_decode``) decodes fixed-layout records in bulk with numpy. Which
@@ -24,14 +24,14 @@ from typing import Any, Callable, Dict, List, Mapping, Optional, Tuple
 
 import numpy as np
 from rosbags.interfaces import Nodetype
-from tire_force_node import conversion
 from tire_force_node.bag import topics
 from tire_force_node.bag.errors import BagError
 from tire_force_node.bag.fast_decode import (decode_block, layout_of, NotFixedLayout,
                                              record_blocks)
 from tire_force_node.bag.progress import progress
 from tire_force_node.bag.store import BagReader, deserialize, reading, TYPESTORE
-from tire_force_node.conversion import InputError, NS_PER_S
+from tire_force_node.messages import conversion
+from tire_force_node.messages.conversion import InputError, NS_PER_S
 
 STAMP_SEC = 'header.stamp.sec'
 STAMP_NANOSEC = 'header.stamp.nanosec'

@@ -7,7 +7,7 @@ import signal
 import sys
 from typing import Any, Iterator, Optional, TextIO
 
-from tire_force_node.atomic_write import PathLike
+from tire_force_node.common.atomic_write import PathLike
 
 #: Exit code after Ctrl-C (or SIGTERM): 128 + SIGINT (2), as a shell reports a process it
 #: interrupted.

@@ -27,7 +27,7 @@ import numpy as np
 from rosbags.interfaces import Nodetype
 from rosbags.rosbag2.storage_mcap import decompress
 from tire_force_node.bag.store import TYPESTORE
-from tire_force_node.cdr import CDR_LE_HEADER
+from tire_force_node.messages.cdr import CDR_LE_HEADER
 
 _PRIMITIVES = {
     'bool': '<u1', 'byte': '<u1', 'char': '<u1', 'int8': '<i1', 'uint8': '<u1',

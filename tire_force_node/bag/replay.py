@@ -28,7 +28,6 @@ import json
 import math
 import os
 from pathlib import Path
-import shutil
 import signal
 import subprocess
 import sys
@@ -44,7 +43,6 @@ from rclpy.node import Node
 from rclpy.parameter import Parameter, parameter_value_to_python
 from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy
 from rclpy.signals import SignalHandlerOptions
-from tire_force_node import conversion
 from tire_force_node.bag import topics
 from tire_force_node.bag.errors import (BagError, fail, interrupted, sigterm_as_interrupt,
                                         ToolError, warn)
@@ -53,8 +51,10 @@ from tire_force_node.bag.progress import progress
 from tire_force_node.bag.store import (atomic_directory, BagReader, BagWriter,
                                        check_output_dir, deserialize, reading, serialize,
                                        STRING_CLASS)
+from tire_force_node.common import share
+from tire_force_node.messages import conversion
 from tire_force_node.models import MODEL_NAMES
-from tire_force_node.wheel_inputs import WheelInputs
+from tire_force_node.node.wheel_inputs import WheelInputs
 
 TOOL = 'tire_force_replay'
 NODE_EXECUTABLE = 'tire_force_node'
@@ -207,11 +207,11 @@ class NodeProcess:
 
     def __init__(self, params_file: Optional[Path], name: str, namespace: str) -> None:
         """Start the node executable with ``params_file`` under ``namespace``/``name``."""
-        executable = shutil.which(NODE_EXECUTABLE, path=str(Path(sys.executable).parent)) \
-            or shutil.which(NODE_EXECUTABLE)
-        if executable is None:
-            raise ToolError(f'cannot find the {NODE_EXECUTABLE} executable')
-        command = [executable, '--ros-args', '-r', f'__node:={name}']
+        try:
+            command = [str(share.executable(NODE_EXECUTABLE))]
+        except FileNotFoundError as error:
+            raise ToolError(str(error)) from None
+        command += ['--ros-args', '-r', f'__node:={name}']
         if namespace:
             command += ['-r', f'__ns:={namespace}']
         if params_file is not None:

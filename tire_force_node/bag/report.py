@@ -17,12 +17,12 @@ from pathlib import Path
 from typing import Any, Dict, List, Sequence
 
 import numpy as np
-from tire_force_node.atomic_write import write_text
 from tire_force_node.bag.comparison import Comparison, WheelSeries
 from tire_force_node.bag.metrics import component, COMPONENTS
-from tire_force_node.conversion import NS_PER_S
+from tire_force_node.common.atomic_write import write_text
+from tire_force_node.common.plotting import plt, save_figure
+from tire_force_node.messages.conversion import NS_PER_S
 from tire_force_node.models import TireModel
-from tire_force_node.plotting import plt, save_figure
 
 CSV_COLUMNS = ('scope', 'model', 'component', 'count', 'rmse', 'max_error',
                'error_at_peak', 'reference_peak', 'linear_share')

@@ -4,7 +4,7 @@ Model inputs from a bag, paired the way the node pairs them.
 The node answers each slip message with its wheel's latest load and latest speed, stays
 silent when that load is more than ``load_timeout`` from the slip by header stamps, and
 uses its ``speed`` parameter when that speed is more than ``velocity_timeout`` from it
-(``tire_force_node.wheel_inputs``). Replayed in stamp order, the latest load and speed
+(``tire_force_node.node.wheel_inputs``). Replayed in stamp order, the latest load and speed
 received before a slip are the last ones stamped at or before it, so offline:
 
 * load: the last ``W/load`` stamped at or before the slip; none, or one more than
@@ -25,7 +25,7 @@ from typing import Optional
 
 import numpy as np
 from tire_force_node.bag.decode import TopicData
-from tire_force_node.conversion import NS_PER_S
+from tire_force_node.messages.conversion import NS_PER_S
 
 
 @dataclass

@@ -22,7 +22,7 @@ from typing import Callable, Dict, List, Sequence
 import numpy as np
 from tire_force_node import paper
 from tire_force_node.bag.samples import WheelSamples
-from tire_force_node.conversion import NS_PER_S
+from tire_force_node.messages.conversion import NS_PER_S
 
 #: First stamp of every synthetic bag, s (a plausible wall-clock time).
 START_S = 1_700_000_000

@@ -22,14 +22,14 @@ from rosbags.interfaces import Connection
 from rosbags.rosbag2 import Reader, ReaderError, StoragePlugin, Writer, WriterError
 from rosbags.serde import SerdeError
 from rosbags.typesys import get_typestore, Stores
-from tire_force_node import conversion
 from tire_force_node.bag.errors import BagError, ToolError
+from tire_force_node.messages import conversion
 import yaml
 
 #: The ROS 2 Jazzy message definitions, used to read and write every bag.
 TYPESTORE = get_typestore(Stores.ROS2_JAZZY)
 _TYPES = TYPESTORE.types
-#: Message classes for ``tire_force_node.conversion``, the rosbags flavour.
+#: Message classes for ``tire_force_node.messages.conversion``, the rosbags flavour.
 MESSAGES = conversion.MessageClasses(
     time=_TYPES['builtin_interfaces/msg/Time'], header=_TYPES['std_msgs/msg/Header'],
     vector3=_TYPES['geometry_msgs/msg/Vector3'], wrench=_TYPES['geometry_msgs/msg/Wrench'],

@@ -22,10 +22,12 @@ import tempfile
 from typing import Any, Callable, Dict, List, Optional, Sequence, Tuple
 
 from tire_force_node import paper
-from tire_force_node.atomic_write import write_text
 from tire_force_node.bag import comparison as comparing
 from tire_force_node.bag.errors import BagError
 from tire_force_node.bag.options import finite
+from tire_force_node.common.atomic_write import write_text
+from tire_force_node.common.param_file import (DEFAULT_NODE_NAME, model_from_params_file,
+                                               write_params_file)
 from tire_force_node.fitting.bag_source import read_bags
 from tire_force_node.fitting.data import (FitData, FitDataError, read_csv, reference_model,
                                           reference_sweep, SWEEPS)
@@ -35,8 +37,6 @@ from tire_force_node.fitting.problem import (choose_free, fit, FitError, FitResu
                                              resolve_bounds, WEIGHTINGS)
 from tire_force_node.fitting.report import fit_report, load_bands
 from tire_force_node.models import make_model, MODEL_NAMES, TireModel
-from tire_force_node.param_file import (DEFAULT_NODE_NAME, model_from_params_file,
-                                        write_params_file)
 
 PROG = 'tire_force_fit'
 

@@ -18,9 +18,9 @@ from typing import Dict, List, Optional, Sequence, Tuple
 
 import numpy as np
 from tire_force_node import paper
-from tire_force_node.atomic_write import PathLike
+from tire_force_node.common.atomic_write import PathLike
+from tire_force_node.common.param_file import model_from_params_file
 from tire_force_node.models import make_model, TireModel
-from tire_force_node.param_file import model_from_params_file
 
 INPUTS = ('slip_ratio', 'slip_angle', 'normal_load', 'speed', 'camber')
 FORCES = ('fx', 'fy')
@@ -201,7 +201,7 @@ def reference_model(spec: str) -> Tuple[str, TireModel]:
     Return (label, model) for a reference given as a model name or a params YAML file.
 
     A name is a model with its defaults; a path (``.yaml``/``.yml`` or an existing file)
-    is read with :func:`tire_force_node.param_file.model_from_params_file`.
+    is read with :func:`tire_force_node.common.param_file.model_from_params_file`.
     """
     path = Path(spec)
     if path.suffix in ('.yaml', '.yml') or path.is_file():

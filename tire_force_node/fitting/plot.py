@@ -11,10 +11,10 @@ from __future__ import annotations
 from typing import Dict, List, Sequence, Tuple
 
 import numpy as np
-from tire_force_node.atomic_write import PathLike
+from tire_force_node.common.atomic_write import PathLike
+from tire_force_node.common.plotting import plt, save_figure
 from tire_force_node.fitting.data import Curve, FitData
 from tire_force_node.models import TireModel
-from tire_force_node.plotting import plt, save_figure
 
 _STYLES = (':', '--', '-.', (0, (1, 1)), (0, (5, 1, 1, 1)))
 _FORCES = {'fx': 'Fx', 'fy': 'Fy'}

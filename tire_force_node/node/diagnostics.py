@@ -7,7 +7,7 @@ Level of a wheel's status, judged over the last report period:
 * WARN when messages were stale, rejected, clamped or failed in the model, or were
   answered with the ``speed`` parameter because the wheel's ``W/velocity`` was stale, or
   when a peer of one of the wheel's topics cannot exchange messages with it (wrong type,
-  incompatible QoS: :mod:`tire_force_node.endpoint_check`);
+  incompatible QoS: :mod:`tire_force_node.node.endpoint_check`);
 * OK otherwise.
 
 A mismatched peer is also named in the ERROR message: it is often why an input is missing.

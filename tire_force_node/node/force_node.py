@@ -13,21 +13,21 @@ For each wheel W of the parameter ``wheels``, relative to the node's namespace:
   with a fresh load, stamped with the slip's stamp, frame ``W.frame_id``, force (Fx, Fy, Fz)
   in N and torque (0, 0, Mz) in N*m; with ``publish_all_models`` also ``W/force/<model>``.
 
-Inputs are taken and outputs sent as serialized bytes (:mod:`tire_force_node.cdr`, read
-and written by :mod:`tire_force_node.conversion`): rclpy's message objects cost more than
+Inputs are taken and outputs sent as serialized bytes (:mod:`tire_force_node.messages.cdr`, read
+and written by :mod:`tire_force_node.messages.conversion`): rclpy's message objects cost more than
 the rest of a message's handling. ``/diagnostics`` gets one status per wheel at 1 Hz,
 with the peers that cannot exchange messages with the wheel's topics, one wheel checked
-per period in turn (:mod:`tire_force_node.endpoint_check`, which is why the endpoints
+per period in turn (:mod:`tire_force_node.node.endpoint_check`, which is why the endpoints
 have no rclpy QoS event handlers). The node knows no model's equations: it is generic
 over :data:`tire_force_node.models.MODEL_CLASSES` (see
-:mod:`tire_force_node.ros_parameters`). Parameter sets are validated as a whole in the
+:mod:`tire_force_node.node.parameters`). Parameter sets are validated as a whole in the
 on-set callback, which builds the new immutable :class:`NodeState`; it replaces the old
 one in the post-set callback, once rclpy has accepted the set. Messages and parameter
 services run in one SingleThreadedExecutor, so a message sees either the old or the new
 state.
 
 Accepted slips are queued with the state of their arrival and answered in batches (one
-vectorized model call per batch, :mod:`tire_force_node.batch`): when the batch holds
+vectorized model call per batch, :mod:`tire_force_node.node.batch`): when the batch holds
 ``batch_size`` slips (at most one per wheel), when a wheel's next slip comes, before a
 parameter change is applied, or BATCH_WAIT_S after the first queued slip, whichever comes
 first.
@@ -59,12 +59,13 @@ from rclpy.serialization import deserialize_message
 from rclpy.signals import SignalHandlerOptions
 from rclpy.subscription import Subscription
 
-from tire_force_node import batch, cdr, conversion, endpoint_check, node_arguments
-from tire_force_node.diagnostics import Throttle, wheel_status, WheelCounters
+from tire_force_node.messages import cdr, conversion
 from tire_force_node.models import TireModel
-from tire_force_node.ros_parameters import (check_wheels, NodeState, ParameterTable,
-                                            setting_descriptor, SETTINGS)
-from tire_force_node.wheel_inputs import WheelInputs
+from tire_force_node.node import arguments, batch, endpoint_check
+from tire_force_node.node.diagnostics import Throttle, wheel_status, WheelCounters
+from tire_force_node.node.parameters import (check_wheels, NodeState, ParameterTable,
+                                             setting_descriptor, SETTINGS)
+from tire_force_node.node.wheel_inputs import WheelInputs
 
 NODE_NAME = 'tire_force_node'
 DIAGNOSTICS_PERIOD_S = 1.0
@@ -489,16 +490,16 @@ def main(args: Optional[Sequence[str]] = None) -> int:
     Run the node until SIGINT or SIGTERM; return the exit status.
 
     1: a parameter value or ROS argument (params file) that cannot be used, 2: an unknown
-    argument (:mod:`tire_force_node.node_arguments`); each said in one line.
+    argument (:mod:`tire_force_node.node.arguments`); each said in one line.
     """
     argv = list(sys.argv if args is None else args)
-    status = node_arguments.check(argv)
+    status = arguments.check(argv)
     if status is not None:
         return status
     try:
         rclpy.init(args=argv, signal_handler_options=SignalHandlerOptions.NO)
     except _rclpy.RCLError as error:  # the arguments were checked: the environment, say
-        print(f'{NODE_NAME}: error: {node_arguments.ros_error_text(error)}', file=sys.stderr)
+        print(f'{NODE_NAME}: error: {arguments.ros_error_text(error)}', file=sys.stderr)
         return 1
     stop_requested: List[int] = []
     previous = {sig: signal.signal(sig, lambda signum, _frame: stop_requested.append(signum))

@@ -9,10 +9,10 @@ from pathlib import Path
 import sys
 from typing import List, Optional, Sequence
 
-from tire_force_node import paper
-from tire_force_node.atomic_write import write_text
+from tire_force_node.common.atomic_write import write_text
+from tire_force_node.common.plotting import plt, save_figure
 from tire_force_node.models import make_model
-from tire_force_node.plotting import plt, save_figure
+from tire_force_node.paper import study
 
 FIGURES = (
     ('fig1_dugoff_fx.png', 'dugoff', 'braking'),
@@ -26,14 +26,14 @@ _FORCE_LABELS = {'fx': 'longitudinal force |Fx| [N]', 'fy': 'lateral force |Fy| 
 
 def plot_figure(model_name: str, sweep_name: str, target: Path) -> None:
     """Plot MF (solid) against ``model_name`` (dotted) at every load for one sweep."""
-    sweep = paper.sweeps()[sweep_name]
-    reference = make_model(paper.REFERENCE)
+    sweep = study.sweeps()[sweep_name]
+    reference = make_model(study.REFERENCE)
     model = make_model(model_name)
     figure, axes = plt.subplots(figsize=(6.4, 4.2))
-    for load, color in zip(paper.LOADS, ('tab:blue', 'tab:orange', 'tab:green')):
-        axes.plot(sweep.slip, paper.plotted_force(reference, sweep, load), '-', color=color,
+    for load, color in zip(study.LOADS, ('tab:blue', 'tab:orange', 'tab:green')):
+        axes.plot(sweep.slip, study.plotted_force(reference, sweep, load), '-', color=color,
                   label=f'Magic Formula, Fz = {load:.0f} N')
-        axes.plot(sweep.slip, paper.plotted_force(model, sweep, load), ':', color=color,
+        axes.plot(sweep.slip, study.plotted_force(model, sweep, load), ':', color=color,
                   linewidth=2.0, label=f'{_TITLES[model_name]}, Fz = {load:.0f} N')
     axes.set_xlabel(sweep.slip_label)
     axes.set_ylabel(_FORCE_LABELS[sweep.force])
@@ -43,7 +43,7 @@ def plot_figure(model_name: str, sweep_name: str, target: Path) -> None:
     save_figure(figure, target)
 
 
-def table_markdown(rows: Sequence[paper.Row]) -> str:
+def table_markdown(rows: Sequence[study.Row]) -> str:
     """Return the comparison as a Markdown table (forces in N)."""
     lines = ['| model | sweep | Fz [N] | RMSE [N] | max err [N] | RMSE linear [N] | '
              'max err linear [N] | peak [N] | MF peak [N] | peak err [%] |',
@@ -55,14 +55,14 @@ def table_markdown(rows: Sequence[paper.Row]) -> str:
     return '\n'.join(lines) + '\n'
 
 
-def table_csv(rows: Sequence[paper.Row]) -> str:
-    """Return the comparison as CSV with a header of paper.COLUMNS."""
+def table_csv(rows: Sequence[study.Row]) -> str:
+    """Return the comparison as CSV with a header of study.COLUMNS."""
     buffer = io.StringIO()
     writer = csv.writer(buffer, lineterminator='\n')
-    writer.writerow(paper.COLUMNS)
+    writer.writerow(study.COLUMNS)
     for row in rows:
         writer.writerow([f'{v:.6g}' if isinstance(v, float) else v
-                         for v in paper.row_values(row)])
+                         for v in study.row_values(row)])
     return buffer.getvalue()
 
 
@@ -72,9 +72,9 @@ def write_report(out: Path) -> List[Path]:
     for filename, model_name, sweep_name in FIGURES:
         plot_figure(model_name, sweep_name, out / filename)
         written.append(out / filename)
-    rows = paper.compare()
-    header = (f'Each model against the Magic Formula (Bakker 1987 table); u = {paper.SPEED} '
-              f'm/s; linear region: slips before MF reaches {paper.LINEAR_SHARE:.0%} of its '
+    rows = study.compare()
+    header = (f'Each model against the Magic Formula (Bakker 1987 table); u = {study.SPEED} '
+              f'm/s; linear region: slips before MF reaches {study.LINEAR_SHARE:.0%} of its '
               'peak.\n\n')
     write_text(out / 'paper_table.md', header + table_markdown(rows))
     write_text(out / 'paper_table.csv', table_csv(rows))

@@ -15,7 +15,7 @@ Field mapping (all SI, ISO 8855 / REP 103 wheel frame):
 * ``W/force`` geometry_msgs/WrenchStamped: force = (Fx, Fy, Fz), torque = (0, 0, Mz).
 
 The node reads and writes the serialized bytes (``*_from_cdr``, :func:`wrench_stamped_cdr`,
-through :mod:`tire_force_node.cdr`) with the same mapping and the same checks as the
+through :mod:`tire_force_node.messages.cdr`) with the same mapping and the same checks as the
 message functions; the float64 fields after the header are, in order, vector (x, y, z),
 wrench (force x, y, z, torque x, y, z) and twist (linear x, y, z, angular x, y, z).
 """
@@ -26,7 +26,7 @@ from dataclasses import dataclass
 import math
 from typing import Any, Tuple
 
-from tire_force_node import cdr
+from tire_force_node.messages import cdr
 
 NS_PER_S = 1_000_000_000
 

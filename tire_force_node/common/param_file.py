@@ -23,7 +23,7 @@ import math
 import re
 from typing import Any, Dict, List, Mapping, Optional, Tuple
 
-from tire_force_node.atomic_write import PathLike, write_text
+from tire_force_node.common.atomic_write import PathLike, write_text
 from tire_force_node.models import model_class, TireModel
 import yaml
 

@@ -8,7 +8,7 @@ matplotlib.use('Agg')  # reports are written on machines without a display
 
 import matplotlib.pyplot as plt  # noqa: E402  (the backend must be chosen first)
 
-from tire_force_node.atomic_write import atomic_path, PathLike  # noqa: E402
+from tire_force_node.common.atomic_write import atomic_path, PathLike  # noqa: E402
 
 
 def save_figure(figure: 'plt.Figure', target: PathLike) -> None:

@@ -24,8 +24,8 @@ from typing import List, Optional, Sequence, TextIO
 
 from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
 from rclpy.utilities import remove_ros_args
-from tire_force_node.config_file import scalar
-from tire_force_node.ros_parameters import NODE_SETTINGS
+from tire_force_node.node.config_file import scalar
+from tire_force_node.node.parameters import NODE_SETTINGS
 
 PROG = 'tire_force_node'
 #: Exit status of a command line the node does not understand (as argparse uses).
