@@ -5,6 +5,7 @@ from importlib import metadata
 import io
 import math
 from pathlib import Path
+import re
 import sys
 import xml.etree.ElementTree as ElementTree
 
@@ -332,7 +333,7 @@ def test_config_file_has_every_parameter_at_its_default(table):
     values = dict(_flatten(params))
     expected = dict(table.defaults(), use_sim_time=False)
     assert set(values) == set(expected), (
-        'regenerate: python -m tire_force_node.node.config_file config/tire_force_node.yaml')
+        f'regenerate: {config_file.REGENERATE}')
     for name, default in expected.items():
         assert values[name] == default and type(values[name]) is type(default), name
     lines = text.splitlines()
@@ -344,7 +345,34 @@ def test_config_file_has_every_parameter_at_its_default(table):
 
 def test_config_file_is_what_the_generator_writes():
     assert (ROOT / 'config' / 'tire_force_node.yaml').read_text() == config_file.render(), (
-        'regenerate: python -m tire_force_node.node.config_file config/tire_force_node.yaml')
+        f'regenerate: {config_file.REGENERATE}')
+
+
+def test_parameter_reference_page_is_what_the_generator_writes():
+    assert (ROOT / 'docs' / 'node_parameters.md').read_text() == \
+        config_file.render_markdown(), f'regenerate: {config_file.REGENERATE}'
+
+
+def test_parameter_reference_page_has_every_parameter_with_its_descriptor(table):
+    text = (ROOT / 'docs' / 'node_parameters.md').read_text()
+    rows = {line.split('|')[1].strip().strip('`'): re.split(r'(?<!\\)\|', line)
+            for line in text.splitlines() if line.startswith('| `')}
+    declared = {name: (default, descriptor)
+                for name, default, descriptor in table.declarations()}
+    assert set(rows) == set(declared) | {'use_sim_time'}
+    for name, (default, descriptor) in declared.items():
+        cells = [cell.strip() for cell in rows[name][2:-1]]
+        assert cells[1] == f'`{config_file.scalar(default)}`', name
+        assert cells[2] == ('read-only' if descriptor.read_only else 'yes'), name
+        assert cells[3] == descriptor.description.replace('|', '\\|'), name
+
+
+def test_write_reference_writes_both_files(tmp_path):
+    from tire_force_node.node import write_reference
+    yaml_path, page = tmp_path / 'p.yaml', tmp_path / 'p.md'
+    assert write_reference.main([str(yaml_path), '--markdown', str(page)]) == 0
+    assert yaml_path.read_text() == config_file.render()
+    assert page.read_text() == config_file.render_markdown()
 
 
 def test_yaml_scalars_keep_their_type():
