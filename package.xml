@@ -27,11 +27,15 @@
   <exec_depend>python3-matplotlib</exec_depend>
   <exec_depend>python3-tqdm</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
-  <!-- The offline tools also need the rosbags library: pip install rosbags. -->
+  <!-- The offline tools read and write bags with the rosbags library, on PyPI only: rosdep
+       installs it with pip (key python3-rosbags-pip, in rosdistro's python.yaml). -->
+  <exec_depend>python3-rosbags-pip</exec_depend>
 
   <test_depend>ament_flake8</test_depend>
   <test_depend>ament_pep257</test_depend>
   <test_depend>python3-pytest</test_depend>
+  <!-- pytest.ini sets a per-test timeout. -->
+  <test_depend>python3-pytest-timeout</test_depend>
 
   <export>
     <build_type>ament_python</build_type>

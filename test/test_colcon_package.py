@@ -62,11 +62,32 @@ def test_installed_package_runs_from_install_tree(colcon_ws, tmp_path):
     assert (tmp_path / 'paper' / 'paper_table.csv').is_file()
 
 
-def test_colcon_test_runs_the_lint_tests(colcon_ws):
+#: Run again by colcon test in the workspace: the lint tests, and every test that starts the
+#: package's executables (found in install/<pkg>/lib/<pkg>/, where ros2 run looks).
+COLCON_TESTS = ('flake8', 'pep257', 'test_node_process', 'test_bag_replay', 'test_bag_tools',
+                'test_fitting_node', 'test_colcon_probe')
+
+
+def test_colcon_test_runs_the_suite_against_the_install_tree(colcon_ws):
     run([str(COLCON), 'test', '--base-paths', str(ROOT), '--build-base',
          str(colcon_ws / 'build'), '--install-base', str(colcon_ws / 'install'),
-         '--return-code-on-test-failure', '--pytest-args', '-k', 'flake8 or pep257'],
-        cwd=colcon_ws)
+         '--return-code-on-test-failure', '--pytest-args', '-k', ' or '.join(COLCON_TESTS)],
+        cwd=colcon_ws, env=dict(os.environ, TIRE_FORCE_EXPECT_PREFIX=str(
+            colcon_ws / 'install' / PACKAGE)))
     result = run([str(COLCON), 'test-result', '--test-result-base',
                   str(colcon_ws / 'build')], cwd=colcon_ws)
-    assert '2 tests, 0 errors, 0 failures' in result.stdout
+    summary = result.stdout.strip().splitlines()[-1]
+    assert ' 0 errors, 0 failures' in summary, result.stdout
+    assert int(summary.split()[1]) >= 40, summary  # the selected tests ran, not 0 of them
+
+
+def test_colcon_probe():
+    # Under colcon test (TIRE_FORCE_EXPECT_PREFIX set by the test above) the executables the
+    # tests start are the install tree's (colcon test runs pytest in the source tree, so the
+    # tests import the package from there, as for any ament_python package).
+    prefix = os.environ.get('TIRE_FORCE_EXPECT_PREFIX')
+    if prefix is None:
+        pytest.skip('only meaningful inside colcon test (run by the test above)')
+    from tire_force_node.common.share import executable
+    for name in console_scripts():
+        assert executable(name) == Path(prefix) / 'lib' / PACKAGE / name

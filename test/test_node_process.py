@@ -205,7 +205,7 @@ def test_help_prints_the_interface_and_exits_0():
                              timeout=DISCOVERY_S)
     assert process.returncode == 0 and process.stderr == ''
     assert process.stdout.startswith('usage: tire_force_node')
-    assert 'W/slip' in process.stdout and 'README.md' in process.stdout
+    assert 'W/slip' in process.stdout and 'docs/node.md' in process.stdout
 
 
 def test_unknown_argument_is_one_line_and_exit_2():

@@ -529,7 +529,7 @@ def test_help_summarizes_the_interface():
         status, out, err = _check(*argv)
         assert status == 0 and err == '' and out.startswith('usage: tire_force_node')
     for name in ('W/slip', 'W/load', 'W/velocity', 'W/force', '/diagnostics', 'W.frame_id',
-                 '<model>.<param>', 'README.md', 'speed = 15.0 (m/s)',
+                 '<model>.<param>', 'docs/node.md', 'speed = 15.0 (m/s)',
                  'input_depth = 5 (messages, read-only)', 'publish_all_models = false'):
         assert name in out, name
     assert all(f'  {setting.name} = ' in out for setting in NODE_SETTINGS)

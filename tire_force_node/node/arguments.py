@@ -61,8 +61,8 @@ Examples:
 
 A parameter override (-p or params file) that matches no parameter of the node is logged
 as a warning and ignored. Every parameter with its meaning, unit and range:
-config/tire_force_node.yaml; the full interface (field mapping, stale and bad-input rules,
-QoS, diagnostics): README.md, section "The node"."""
+config/tire_force_node.yaml and docs/node_parameters.md; the full interface (field mapping,
+stale and bad-input rules, QoS, diagnostics): docs/node.md."""
 
 
 def _parameter_lines() -> str:

@@ -1,4 +1,4 @@
-"""
+r"""
 Render ``config/tire_force_node.yaml`` and ``docs/node_parameters.md`` from the parameter specs.
 
 Both list every node parameter at its default with its meaning, unit and range, generated
@@ -6,8 +6,8 @@ from the same specs the node declares its parameters from
 (:class:`tire_force_node.node.parameters.ParameterTable`), so they stay complete when a model
 is added. Regenerate them with::
 
-    python -m tire_force_node.node.write_reference config/tire_force_node.yaml \\
-        --markdown docs/node_parameters.md
+    python -m tire_force_node.node.write_reference config/tire_force_node.yaml --markdown \
+        docs/node_parameters.md
 """
 
 from __future__ import annotations
@@ -98,11 +98,10 @@ def _type_name(value: Any) -> str:
 
 def render_markdown(wheels: Sequence[str] = DEFAULT_WHEELS) -> str:
     """Return the Markdown reference table of every parameter of a node with ``wheels``."""
-    rows = [(name, default, descriptor)
-            for name, default, descriptor in (USE_SIM_TIME, *ParameterTable(wheels).declarations())]
+    rows = (USE_SIM_TIME, *ParameterTable(wheels).declarations())
     lines = ['# tire_force_node parameters', '',
              f'Generated from the parameter specs by `{REGENERATE}`; a test fails when this page',
-             'or `config/tire_force_node.yaml` is stale. Each row is also the parameter\'s',
+             "or `config/tire_force_node.yaml` is stale. Each row is also the parameter's",
              '`ParameterDescriptor` (`ros2 param describe`). Wheel parameters are shown for the',
              'default wheels.', '',
              '| parameter | type | default | at runtime | meaning, unit and allowed values |',

@@ -1,8 +1,8 @@
-"""
+r"""
 Write the node's generated reference files: the params YAML and the Markdown table.
 
-    python -m tire_force_node.node.write_reference config/tire_force_node.yaml \\
-        --markdown docs/node_parameters.md
+    python -m tire_force_node.node.write_reference config/tire_force_node.yaml --markdown \
+        docs/node_parameters.md
 
 A separate module from :mod:`tire_force_node.node.config_file`, which the node imports, so
 ``python -m`` runs it without a second copy of an imported module.
@@ -30,8 +30,6 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
         write_text(args.markdown, render_markdown())
         print(f'wrote {args.markdown}')
     return 0
-
-
 
 
 if __name__ == '__main__':
