@@ -16,7 +16,7 @@ import rclpy
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.qos import ReliabilityPolicy
 from tire_force_node.models import make_model, MODEL_NAMES
-from tire_force_node.ros_parameters import ParameterTable
+from tire_force_node.node.parameters import ParameterTable
 import yaml
 
 pytestmark = pytest.mark.ros
@@ -205,7 +205,7 @@ def test_help_prints_the_interface_and_exits_0():
                              timeout=DISCOVERY_S)
     assert process.returncode == 0 and process.stderr == ''
     assert process.stdout.startswith('usage: tire_force_node')
-    assert 'W/slip' in process.stdout and 'README.md' in process.stdout
+    assert 'W/slip' in process.stdout and 'docs/node.md' in process.stdout
 
 
 def test_unknown_argument_is_one_line_and_exit_2():

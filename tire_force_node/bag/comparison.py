@@ -31,7 +31,7 @@ from tire_force_node.bag.samples import match_stamps, pair_inputs, WheelSamples
 from tire_force_node.bag.store import BagReader, deserialize, reading
 from tire_force_node.bag.summary import (BagResult, ERROR_BIN, FORCE_CELL, load_bin, LoadBins,
                                          SLIP_CELLS, WheelEnvelope)
-from tire_force_node.conversion import NS_PER_S
+from tire_force_node.messages.conversion import NS_PER_S
 from tire_force_node.models import make_model, MODEL_NAMES, TireModel
 
 MEASURED = 'measured'

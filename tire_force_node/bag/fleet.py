@@ -28,8 +28,8 @@ import shutil
 import time
 from typing import Any, Callable, Dict, List, Optional, Sequence, Tuple
 
-from tire_force_node.atomic_write import atomic_path
 from tire_force_node.bag.errors import BagError, ToolError
+from tire_force_node.common.atomic_write import atomic_path
 
 #: Errors of a bag the task reports as such (anything else is named with its type).
 EXPECTED_ERRORS = (BagError, ToolError, OSError, ValueError)

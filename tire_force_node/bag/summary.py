@@ -22,7 +22,7 @@ from typing import Any, Dict, List, Sequence, Tuple
 import numpy as np
 from tire_force_node.bag.decimate import SparseHistogram
 from tire_force_node.bag.metrics import COMPONENTS, ErrorSums, merge
-from tire_force_node.conversion import NS_PER_S
+from tire_force_node.messages.conversion import NS_PER_S
 
 #: Load bin width of the plots' load bands, N.
 LOAD_BIN = 50.0

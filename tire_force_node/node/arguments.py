@@ -24,8 +24,8 @@ from typing import List, Optional, Sequence, TextIO
 
 from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
 from rclpy.utilities import remove_ros_args
-from tire_force_node.config_file import scalar
-from tire_force_node.ros_parameters import NODE_SETTINGS
+from tire_force_node.node.config_file import scalar
+from tire_force_node.node.parameters import NODE_SETTINGS
 
 PROG = 'tire_force_node'
 #: Exit status of a command line the node does not understand (as argparse uses).
@@ -61,8 +61,8 @@ Examples:
 
 A parameter override (-p or params file) that matches no parameter of the node is logged
 as a warning and ignored. Every parameter with its meaning, unit and range:
-config/tire_force_node.yaml; the full interface (field mapping, stale and bad-input rules,
-QoS, diagnostics): README.md, section "The node"."""
+config/tire_force_node.yaml and docs/node_parameters.md; the full interface (field mapping,
+stale and bad-input rules, QoS, diagnostics): docs/node.md."""
 
 
 def _parameter_lines() -> str:
