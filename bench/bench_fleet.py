@@ -134,6 +134,8 @@ def start_cluster(folder: Path) -> Tuple[str, List[subprocess.Popen]]:
     except BaseException:
         stop(processes)
         raise
+    finally:
+        log.close()  # the processes write to their own copies
     return address, processes
 
 

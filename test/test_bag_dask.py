@@ -1,10 +1,9 @@
 """tire_force_compare --scheduler on a real Dask cluster: a scheduler and two workers here."""
 
+import importlib
 import json
 from pathlib import Path
-import subprocess
 import sys
-import time
 
 from bag_test_utils import make_drive_bag
 import pytest
@@ -12,49 +11,20 @@ from tire_force_node.bag import compare
 
 distributed = pytest.importorskip('distributed', reason='dask distributed is not installed '
                                   "(pip install '.[fleet]')")
-DASK = Path(sys.executable).parent / 'dask'
-START_S = 60.0
-
-
-def _stop(processes):
-    """Stop every process: terminate, then kill what is still running after 10 s."""
-    for process in reversed(processes):
-        process.terminate()
-    for process in reversed(processes):
-        try:
-            process.wait(timeout=10)
-        except subprocess.TimeoutExpired:
-            process.kill()
-            process.wait(timeout=10)
+# The cluster is started and stopped as the benchmark does it (bench/bench_fleet.py).
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / 'bench'))
+bench_fleet = importlib.import_module('bench_fleet')
 
 
 @pytest.fixture
 def cluster(tmp_path):
     """Start ``dask scheduler`` and two ``dask worker`` on 127.0.0.1; yield the address."""
-    file = tmp_path / 'scheduler.json'
-    log = (tmp_path / 'dask.log').open('w')
-    processes = []
+    address, processes = bench_fleet.start_cluster(tmp_path)
     try:
-        processes.append(subprocess.Popen(
-            [str(DASK), 'scheduler', '--host', '127.0.0.1', '--port', '0', '--no-dashboard',
-             '--scheduler-file', str(file)], stdout=log, stderr=subprocess.STDOUT))
-        deadline = time.monotonic() + START_S
-        while not file.exists() and time.monotonic() < deadline:
-            assert processes[0].poll() is None, (tmp_path / 'dask.log').read_text()
-            time.sleep(0.2)
-        address = json.loads(file.read_text())['address']
-        for number in range(2):
-            processes.append(subprocess.Popen(
-                [str(DASK), 'worker', address, '--host', '127.0.0.1', '--nthreads', '1',
-                 '--no-nanny', '--no-dashboard', '--name', f'worker{number}',
-                 '--local-directory', str(tmp_path / f'worker{number}')],
-                stdout=log, stderr=subprocess.STDOUT))
-        with distributed.Client(address, timeout=START_S) as client:
-            client.wait_for_workers(2, timeout=START_S)
         yield address
     finally:
-        _stop(processes)
-        log.close()
+        bench_fleet.stop(processes)
+        assert all(p.poll() is not None for p in processes)
 
 
 @pytest.mark.timeout(300)
@@ -75,5 +45,5 @@ def test_compare_on_the_cluster_equals_the_single_process_run(cluster, tmp_path,
                           (out / 'metrics.csv').read_text(), (out / 'fleet.csv').read_text())
     assert results['dask'] == results['local']
     # The work ran on the cluster's two workers.
-    with distributed.Client(cluster, timeout=START_S) as client:
+    with distributed.Client(cluster, timeout=60) as client:
         assert len(client.scheduler_info()['workers']) == 2

@@ -18,7 +18,6 @@ from __future__ import annotations
 import argparse
 from dataclasses import dataclass
 from functools import lru_cache
-import os
 from pathlib import Path
 import sys
 from typing import Any, Dict, List, Optional, Sequence, Tuple
@@ -27,7 +26,8 @@ from tire_force_node.bag import comparison as comparing, topics
 from tire_force_node.bag.errors import (BagError, fail, interrupted, sigterm_as_interrupt,
                                         ToolError, warn)
 from tire_force_node.bag.fleet import BagFailure, Part, ResultCache, run_each
-from tire_force_node.bag.options import finite, integer, namespace, ToolParser, wheel_list
+from tire_force_node.bag.options import (finite, fleet_options, namespace, ToolParser,
+                                         wheel_list)
 from tire_force_node.bag.report import time_series_png, write_report
 from tire_force_node.bag.store import atomic_directory, BagReader, check_output_dir
 from tire_force_node.bag.summary import BagResult, merge_parts, merge_results, Summary
@@ -75,14 +75,7 @@ def parse_args(argv: Optional[Sequence[str]]) -> argparse.Namespace:
                         "replayed bag records the node's own, used instead as for --speed")
     parser.add_argument('--no-fast', action='store_true',
                         help='decode every message with the generic deserializer')
-    fleet = parser.add_mutually_exclusive_group()
-    fleet.add_argument('--workers', type=integer(1), default=os.cpu_count() or 1,
-                       metavar='N', help='bags compared at once in processes of this machine '
-                       '(default: the number of cores, %(default)s)')
-    fleet.add_argument('--scheduler', metavar='ADDRESS',
-                       help='send the bags to this Dask distributed scheduler, e.g. '
-                       'tcp://host:8786 (needs the [fleet] extra; the workers must see the '
-                       'bag paths)')
+    fleet_options(parser, 'bags compared at once', 'the workers must see the bag paths')
     parser.add_argument('--fresh', action='store_true',
                         help="ignore a previous run's finished bags in OUT.partial/")
     return parser.parse_args(argv)

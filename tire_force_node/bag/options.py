@@ -11,7 +11,8 @@ from __future__ import annotations
 
 import argparse
 import math
-from typing import Callable, List, NoReturn
+import os
+from typing import Any, Callable, List, NoReturn
 
 from tire_force_node.bag import topics
 
@@ -61,6 +62,22 @@ def integer(minimum: int) -> Callable[[str], int]:
         return value
     parse.__name__ = 'integer'
     return parse
+
+
+def fleet_options(parser: Any, what: str, note: str) -> None:
+    """
+    Add ``--workers N`` and ``--scheduler ADDRESS`` (one or the other) to ``parser``.
+
+    ``what`` says what the workers do (e.g. 'bags compared at once'); ``note`` is added to
+    the scheduler's help.
+    """
+    fleet = parser.add_mutually_exclusive_group()
+    fleet.add_argument('--workers', type=integer(1), default=os.cpu_count() or 1,
+                       metavar='N', help=f'{what} in processes of this machine (default: the '
+                       'number of cores, %(default)s)')
+    fleet.add_argument('--scheduler', metavar='ADDRESS',
+                       help='use this Dask distributed scheduler instead, e.g. '
+                       f'tcp://host:8786 (needs the [fleet] extra; {note})')
 
 
 def namespace(text: str) -> str:

@@ -25,7 +25,7 @@ from tire_force_node import paper
 from tire_force_node.bag import comparison as comparing
 from tire_force_node.bag.errors import BagError, ToolError
 from tire_force_node.bag.fleet import BagFailure
-from tire_force_node.bag.options import finite, integer
+from tire_force_node.bag.options import finite, fleet_options
 from tire_force_node.common.atomic_write import write_text
 from tire_force_node.common.param_file import (DEFAULT_NODE_NAME, model_from_params_file,
                                                write_params_file)
@@ -108,13 +108,7 @@ def build_parser() -> argparse.ArgumentParser:
                         'gives it the --speed instead, as the node parameter '
                         f'velocity_timeout (default: {comparing.DEFAULT_VELOCITY_TIMEOUT:g}); '
                         "a replayed bag records the node's own, used instead")
-    fleet = source.add_mutually_exclusive_group()
-    fleet.add_argument('--workers', type=integer(1), default=os.cpu_count() or 1,
-                       metavar='N', help='bags: read this many at once in processes of this '
-                       'machine (default: the number of cores, %(default)s)')
-    fleet.add_argument('--scheduler', metavar='ADDRESS',
-                       help='bags: read them on this Dask distributed scheduler, e.g. '
-                       'tcp://host:8786 (the [fleet] extra); the fit itself runs here')
+    fleet_options(source, 'bags: read at once', 'the fit itself runs here')
     params = parser.add_argument_group('parameters')
     params.add_argument('--start', metavar='FILE',
                         help='start values from a params YAML file of the same model '
