@@ -6,6 +6,9 @@ errors and warnings), ``store`` (open, check and write bags), ``fast_decode`` (b
 decoding of fixed-layout CDR), ``decode`` (topics to arrays with the shared conversion),
 ``progress`` (progress bars), ``options`` (command lines: option values and ROS names
 checked while parsing), ``scenarios`` and ``make_bag`` (synthetic bags), ``samples``
-(inputs paired as the node pairs them), ``metrics``, ``comparison``, ``report`` and
-``compare`` (the offline comparison), ``replay`` (the only module that needs rclpy).
+(inputs paired as the node pairs them), ``peaks`` (pure-slip peaks: searched, or on a
+grid with a bound), ``metrics``, ``decimate`` (plot data of fixed size), ``comparison``
+(one bag's work), ``summary`` (its small tables, merged over bags), ``fleet`` (many bags
+in processes or on Dask, resumable), ``report`` and ``compare`` (the offline comparison),
+``replay`` (the only module that needs rclpy).
 """
