@@ -209,6 +209,11 @@ def test_a_failing_plot_keeps_the_previous_report(tmp_path, capsys, monkeypatch)
     monkeypatch.setattr('tire_force_node.bag.report.plot_errors', broken)
     assert compare.main([str(bag), '--out', str(report), '--models', 'mf61']) == 1
     assert {p.name: p.read_bytes() for p in report.iterdir()} == before
+    # Beside it only the finished bag's tables, for the next run (see docs/fleet.md).
+    assert sorted(p.name for p in tmp_path.iterdir()) == ['bag', 'report', 'report.partial']
+    monkeypatch.undo()
+    capsys.readouterr()
+    assert compare.main([str(bag), '--out', str(report), '--models', 'mf61']) == 0
     assert sorted(p.name for p in tmp_path.iterdir()) == ['bag', 'report']
 
 
@@ -263,4 +268,4 @@ def test_ctrl_c_while_comparing_keeps_the_previous_report(tmp_path, capsys, monk
                                              'mf61']) == 130
     assert capsys.readouterr().err == 'tire_force_compare: interrupted\n'
     assert {p.name: p.read_bytes() for p in report.iterdir()} == before
-    assert sorted(p.name for p in tmp_path.iterdir()) == ['bag', 'report']
+    assert sorted(p.name for p in tmp_path.iterdir()) == ['bag', 'report', 'report.partial']
