@@ -33,6 +33,8 @@ from tire_force_node.common.atomic_write import atomic_path
 
 #: Errors of a bag the task reports as such (anything else is named with its type).
 EXPECTED_ERRORS = (BagError, ToolError, OSError, ValueError)
+#: Version of the cached results' layout: a cache of another version is not read.
+CACHE_FORMAT = 1
 #: A unit of work: a bag path and the wheels to compare (None: every wheel).
 Part = Tuple[str, Optional[Tuple[str, ...]]]
 Task = Callable[[str, Optional[Tuple[str, ...]]], Any]
@@ -80,7 +82,7 @@ class ResultCache:
     def __init__(self, folder: Path, task: Any) -> None:
         """Prepare the cache (the folder is made on the first entry)."""
         self.folder = folder
-        self.digest = hashlib.sha256(pickle.dumps(task)).hexdigest()
+        self.digest = hashlib.sha256(pickle.dumps((CACHE_FORMAT, task))).hexdigest()
 
     def _entry(self, part: Part) -> Path:
         path, wheels = part
