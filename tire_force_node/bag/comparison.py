@@ -75,8 +75,8 @@ class BagInputs:
     reference: Dict[str, Tuple[np.ndarray, TopicData]] = field(default_factory=dict)
     recorded: Dict[str, TopicData] = field(default_factory=dict)
     records: List[ModelRecord] = field(default_factory=list)
-    topics: Dict[str, TopicData] = field(default_factory=dict)
-    #: Lines for the reader about this bag (e.g. an option the bag's record overrides).
+    #: Lines for the reader about this bag (e.g. an option the bag's record overrides, the
+    #: messages a topic excluded).
     notes: List[str] = field(default_factory=list)
 
 
@@ -158,7 +158,7 @@ def load_bag(path: Path, reference: str, namespace: str = '',
             bag.require_type(topics.MODEL_RECORD_TOPIC, topics.STRING)
             records = parse_model_records(
                 path, [raw for _, _, raw in bag.messages([topics.MODEL_RECORD_TOPIC])])
-    inputs = BagInputs(path, chosen, {}, records=records, topics=data)
+    inputs = BagInputs(path, chosen, {}, records=records)
     first = records[0] if records else ModelRecord(0, '', {})
     speed = _node_setting(path, 'speed', speed, first.speed, DEFAULT_SPEED, 'm/s',
                           inputs.notes)
@@ -179,6 +179,9 @@ def load_bag(path: Path, reference: str, namespace: str = '',
                                        topic(source))
         if topic('force') is not None:
             inputs.recorded[wheel] = topic('force')
+    # Only the counts of the topics are kept: the inputs' arrays are in the samples now.
+    inputs.notes += [f'{path}: topic {d.topic}: excluded {d.excluded} of {d.total} messages '
+                     f'({d.reason})' for d in data.values() if d.excluded]
     if require_samples and not any(len(samples) for samples in inputs.samples.values()):
         raise BagError(path, f'{NO_SAMPLES} {load_timeout:g} s')
     return inputs
@@ -359,10 +362,6 @@ def _best_single_model(samples: WheelSamples, got: Mapping[str, np.ndarray]
 def _notes(bag: BagInputs, reference: str) -> List[str]:
     """Return a line per thing the reader should know: options, exclusions, stale slips, gaps."""
     notes = list(bag.notes)
-    for data in bag.topics.values():
-        if data.excluded:
-            notes.append(f'{bag.path}: topic {data.topic}: excluded {data.excluded} of '
-                         f'{data.total} messages ({data.reason})')
     for wheel, samples in bag.samples.items():
         if samples.stale:
             notes.append(f'{bag.path}: wheel {wheel}: {samples.stale} slip messages '
