@@ -1,7 +1,7 @@
 """
 Benchmark of the mf61 model: vectorized numpy evaluation against a plain per-sample loop.
 
-Both run the same code, :func:`tire_force_node.models.mf61.equations.evaluate`: once on
+Both run the same code, :func:`tire_force_node.models.tir_equations.evaluate`: once on
 numpy arrays of all points, once per point on Python floats (``MATH_OPS``). The points are
 random combined-slip samples (slip ratio, slip angle, camber, load, speed all varying).
 The loop's rate is measured on the first ``--loop-samples`` points (all of them with
@@ -16,7 +16,7 @@ import time
 import numpy as np
 
 from tire_force_node.models import make_model
-from tire_force_node.models.mf61.equations import evaluate, MATH_OPS
+from tire_force_node.models.tir_equations import evaluate, MATH_OPS
 
 
 def random_points(count: int, seed: int = 1) -> np.ndarray:

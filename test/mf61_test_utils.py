@@ -1,13 +1,17 @@
 """Helpers of the mf61 tests: shipped files, edited copies of them, line numbers."""
 
+import os
 from pathlib import Path
 import re
 from typing import Dict, Iterable, Optional
 
-from tire_force_node.models.mf61.model import DATA_DIR
+import pytest
+
+from tire_force_node.models.tir_model import DATA_DIR
 
 CAR = DATA_DIR / 'car_205_60R15.tir'
 VAN = DATA_DIR / 'van_185_80R14.tir'
+VAN_MF52 = DATA_DIR / 'van_185_80R14_mf52.tir'
 
 
 def edited_tir(tmp_path: Path, changes: Optional[Dict[str, str]] = None,
@@ -37,3 +41,20 @@ def line_of(path: Path, pattern: str) -> int:
         if re.search(pattern, line):
             return number
     raise AssertionError(f'{pattern!r} not in {path}')
+
+
+def shared_dir(name: str) -> Path:
+    """
+    Return the folder ``name`` of the project's shared data, or skip the test.
+
+    Looked up as ``$TIRE_FORCE_SHARED/name``, else ``<repo>/../shared/name``, else
+    ``/work/shared/name`` (a worktree's ``../shared`` does not exist).
+    """
+    repo = Path(__file__).resolve().parents[1]
+    candidates = [Path(os.environ['TIRE_FORCE_SHARED']) / name] \
+        if os.environ.get('TIRE_FORCE_SHARED') else []
+    candidates += [repo.parent / 'shared' / name, Path('/work/shared') / name]
+    for folder in candidates:
+        if folder.is_dir():
+            return folder
+    pytest.skip(f'shared data folder {name!r} not found in {", ".join(map(str, candidates))}')

@@ -3,15 +3,15 @@
 import numpy as np
 import pytest
 
-from tire_force_node.models import (make_model, MAX_SLIP_ANGLE, MIN_SLIP_RATIO, MODEL_CLASSES,
-                                    MODEL_NAMES, TireModel)
-from tire_force_node.models.mf61 import coefficients as coefficients_module
+from tire_force_node.models import (make_model, MAX_SLIP_ANGLE, MODEL_CLASSES, MODEL_NAMES,
+                                    TireModel)
+from tire_force_node.models import tir_coefficients as coefficients_module
 from tire_force_node.models.mf61 import MF61
-from tire_force_node.models.mf61.model import shipped_tir_files
+from tire_force_node.models.tir_model import shipped_tir_files
 
 
 def test_registered_as_the_fourth_model():
-    assert MODEL_NAMES == ('magic_formula', 'dugoff', 'modified_dugoff', 'mf61')
+    assert MODEL_NAMES == ('magic_formula', 'dugoff', 'modified_dugoff', 'mf61', 'mf52')
     assert MODEL_CLASSES['mf61'] is MF61 and issubclass(MF61, TireModel)
     assert make_model('mf61').parameters == {'tir_file': 'car_205_60R15.tir', 'pressure': 0.0,
                                              'friction_scale': 1.0, 'tyre_side': 'file'}
@@ -72,7 +72,7 @@ def test_file_is_parsed_once_per_model(monkeypatch):
     model = make_model('mf61')
     before = model.forces(0.1, 0.05, 4000.0)
 
-    def no_reading(path):
+    def no_reading(path, strict=True):
         raise AssertionError(f'{path} read again')
 
     monkeypatch.setattr(coefficients_module, 'read_tir', no_reading)
@@ -83,12 +83,13 @@ def test_file_is_parsed_once_per_model(monkeypatch):
 
 
 def test_full_outputs_condition_their_inputs_as_forces_do():
-    # Clamped below a locked wheel and beyond MAX_SLIP_ANGLE, the speed's magnitude used.
+    # Not clamped below a locked wheel (the file's KPUMIN clamps, inside the equations),
+    # clamped beyond MAX_SLIP_ANGLE, the speed's magnitude used.
     model = make_model('mf61')
     kappa = np.array([-3.0, -1.0, 0.2])[:, None]
     alpha = np.array([-2.0, 0.1, 2.0])[None, :]
     out = model.outputs(kappa, alpha, 4000.0, speed=-12.0, camber=0.01)
-    conditioned = model.outputs(np.maximum(kappa, MIN_SLIP_RATIO),
+    conditioned = model.outputs(kappa,
                                 np.clip(alpha, -MAX_SLIP_ANGLE, MAX_SLIP_ANGLE), 4000.0,
                                 speed=12.0, camber=0.01)
     forces = model.forces(kappa, alpha, 4000.0, speed=-12.0, camber=0.01)

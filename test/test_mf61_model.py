@@ -15,7 +15,7 @@ import numpy as np
 import pytest
 
 from tire_force_node.models import make_model
-from tire_force_node.models.mf61.equations import evaluate
+from tire_force_node.models.tir_equations import evaluate
 
 SPEED = 20.0
 LOADS = np.array([2000.0, 4000.0, 6800.0])  # dfz = -0.5, 0, 0.7 for the car's Fz0 = 4000 N
@@ -35,7 +35,7 @@ def _dfz(c, fz):
 
 def _dpi(model):
     c = model.coefficients
-    return (model.settings.pressure - c['NOMPRES']) / c['NOMPRES']
+    return model.settings.pressure_ratio - 1.0
 
 
 def kxk_closed_form(model, fz):
@@ -148,10 +148,10 @@ def test_combined_equations_reduce_to_pure_slip(make):
             np.testing.assert_allclose(pure_x.fx, pure_x.fx0, rtol=1e-13, atol=1e-9)
             pure_y = evaluate(c, 0.0, alpha, gamma, fz, SPEED, settings)
             np.testing.assert_allclose(pure_y.fy, pure_y.fy0, rtol=1e-13, atol=1e-9)
-            # Mz = Mz0 + s Fx, s = R0 (SSZ1 + SSZ2 Fy/Fz0 + (SSZ3 + SSZ4 dfz) sin(gamma)) LS.
+            # Mz = Mz0 + s Fx, s = R0 (SSZ1 + SSZ2 Fy/Fz0 + (SSZ3 + SSZ4 dfz) gamma) LS (A56).
             s = c['UNLOADED_RADIUS'] * (c['SSZ1'] + c['SSZ2'] * pure_y.fy / c['FNOMIN']
                                         + (c['SSZ3'] + c['SSZ4'] * _dfz(c, fz))
-                                        * math.sin(gamma)) * c['LS']
+                                        * gamma) * c['LS']
             np.testing.assert_allclose(pure_y.mz - s * pure_y.fx, pure_y.mz0,
                                        rtol=1e-12, atol=1e-9)
     # With both slips the combined forces are below the pure ones.
@@ -232,10 +232,14 @@ def test_scaling_factors_scale_peak_or_stiffness(tmp_path, key, value):
 
 def test_nominal_load_scale_lfzo(tmp_path):
     # With Fz0' = LFZO Fz0 every force and Mz are homogeneous in (Fz, Fz0'):
-    # F(2 Fz; LFZO = 2) = 2 F(Fz; LFZO = 1) (up to the 1e-6 epsilons of 4.E6a).
-    doubled = make_model('mf61', tir_file=str(edited_tir(tmp_path, {'LFZO': '2'})))
+    # F(2 Fz; LFZO = 2) = 2 F(Fz; LFZO = 1) (up to the 1e-6 epsilons of 4.E6a), with
+    # SSZ2 = 0: the moment arm s (A56) divides Fy by the unscaled FNOMIN.
+    doubled = make_model('mf61', tir_file=str(edited_tir(tmp_path, {'LFZO': '2',
+                                                                    'SSZ2': '0'})))
+    single = make_model('mf61', tir_file=str(edited_tir(tmp_path, {'SSZ2': '0'},
+                                                        name='single.tir')))
     kappa, alpha, gamma = _grid()
-    a = car().forces(kappa, alpha, 2500.0, SPEED, camber=gamma)
+    a = single.forces(kappa, alpha, 2500.0, SPEED, camber=gamma)
     b = doubled.forces(kappa, alpha, 5000.0, SPEED, camber=gamma)
     for x, y in zip(a, b):
         np.testing.assert_allclose(y, 2 * x, rtol=1e-6, atol=1e-6)
@@ -322,7 +326,9 @@ def test_load_is_held_at_fzmax_and_fades_below_fzmin():
         return np.array(model.outputs(*args, fz, SPEED, camber=0.02))[[0, 1, 3, 4, 5]]
 
     np.testing.assert_allclose(at(10000 * (1 + 1e-9)), at(10000 * (1 - 1e-9)), rtol=1e-6)
-    np.testing.assert_array_equal(at(25000.0), at(10000.0))
+    # Held above FZMAX = 10 kN but My (index 3), which takes the load as given (MFeval).
+    np.testing.assert_array_equal(at(25000.0)[[0, 1, 2, 4]], at(10000.0)[[0, 1, 2, 4]])
+    assert at(25000.0)[3] < 1.5 * at(10000.0)[3] < 0.0
     np.testing.assert_allclose(at(100 * (1 + 1e-9)), at(100 * (1 - 1e-9)), rtol=1e-6)
     # Below FZMIN = 100 N the outputs are those at FZMIN times Fz/FZMIN: at 40 N, 0.4.
     np.testing.assert_allclose(at(40.0), 0.4 * at(100.0), rtol=1e-12)

@@ -8,8 +8,9 @@ import pytest
 
 from tire_force_node.models import make_model
 from tire_force_node.models.mf61.coefficients import load_coefficients
-from tire_force_node.models.mf61.model import DATA_DIR, resolve_tir_path, shipped_tir_files
-from tire_force_node.models.mf61.tir_file import parse_tir, read_tir, TirFileError
+from tire_force_node.models.tir_model import DATA_DIR, resolve_tir_path, shipped_tir_files
+from tire_force_node.models.tir_file import (MAX_LISTED_PROBLEMS, parse_tir, read_tir,
+                                            TirFileError)
 
 SAMPLE = """\
 [MDI_HEADER]
@@ -99,7 +100,6 @@ def test_malformed_line_names_file_line_and_key(tmp_path):
     ('[MODEL', 'malformed section header'),
     ("TYRESIDE_2 = 'LEFT", 'unterminated quoted string'),
     ("EXTRA = 'x' junk", 'unexpected text'),
-    ('EMPTY =', 'no value'),
     ('1ABC = 3', 'malformed key'),
 ])
 def test_malformed_syntax_names_the_line(tmp_path, bad, what):
@@ -116,7 +116,7 @@ def test_missing_required_coefficient_names_key_and_section(tmp_path):
     assert 'missing required coefficient (expected in [LATERAL_COEFFICIENTS])' in str(error)
 
 
-@pytest.mark.parametrize('value', ['abc', "'0.9'", '1.2.3', 'nan'])
+@pytest.mark.parametrize('value', ['abc', "'0.9x'", '1.2.3', 'nan'])
 def test_non_numeric_value_names_line_and_key(tmp_path, value):
     path = edited_tir(tmp_path, {'PDY1': value})
     error = _error(path)
@@ -147,20 +147,40 @@ def test_unknown_keys_and_sections_are_kept_and_ignored(tmp_path):
         np.testing.assert_array_equal(a, b)
 
 
-@pytest.mark.parametrize('fittyp, version', [('6', 'MF 5.2'), ('21', 'MF 5.2'),
-                                             ('52', 'MF 5.2'), ('70', 'unknown')])
-def test_unsupported_fittyp_is_refused(tmp_path, fittyp, version):
-    path = edited_tir(tmp_path, {'FITTYP': fittyp})
+@pytest.mark.parametrize('fittyp, version', [('5', 'MF-Tyre 5.0/5.1'), ('52', 'unknown'),
+                                             ('70', 'unknown'), ('6.5', 'not an integer')])
+def test_unsupported_fittyp_is_refused_first(tmp_path, fittyp, version):
+    # The family is decided first: the bad PDY1 is not reported for a file of no model.
+    path = edited_tir(tmp_path, {'FITTYP': fittyp, 'PDY1': 'oops'})
     error = _error(path)
     assert (error.line, error.key) == (line_of(path, r'^FITTYP'), 'FITTYP')
-    assert version in str(error) and 'supported: 61 (MF 6.1), 62 (MF 6.2)' in str(error)
+    assert version in str(error) and 'mf61: FITTYP 61 (MF 6.1), 62 (MF 6.2)' in str(error)
+    assert "mf52: FITTYP 6 (MF 5.2), 21 (MF 5.2), PROPERTY_FILE_FORMAT 'PAC2002'" in str(error)
+    assert len(error.problems) == 1 and 'PDY1' not in str(error)
 
 
-def test_pac2002_file_without_fittyp_is_refused_with_a_hint(tmp_path):
+@pytest.mark.parametrize('edit', [{'FITTYP': '6'}, {'FITTYP': '21'}, {'FITTYP': "'6'"}])
+def test_mf52_file_is_refused_naming_mf52(tmp_path, edit):
+    path = edited_tir(tmp_path, edit)
+    error = _error(path)
+    assert (error.line, error.key) == (line_of(path, r'^FITTYP'), 'FITTYP')
+    assert "MF 5.2 file (FITTYP 6 at line" in str(error) or 'FITTYP 21' in str(error)
+    assert "is evaluated by model 'mf52', not 'mf61'" in str(error)
+
+
+def test_pac2002_file_without_fittyp_is_refused_naming_mf52(tmp_path):
     path = edited_tir(tmp_path, remove=['FITTYP'],
                       append="[X]\nPROPERTY_FILE_FORMAT = 'PAC2002'\n")
     error = _error(path)
-    assert error.key == 'FITTYP' and "'PAC2002'" in str(error)
+    assert "PAC2002 (MF 5.2) file (PROPERTY_FILE_FORMAT 'PAC2002' at line" in str(error)
+    assert "evaluated by model 'mf52'" in str(error)
+
+
+def test_file_without_fittyp_or_format_names_the_missing_key(tmp_path):
+    path = edited_tir(tmp_path, remove=['FITTYP'])
+    error = _error(path)
+    assert error.key == 'FITTYP' and error.line == line_of(path, r'^\[MODEL\]')
+    assert 'missing required entry (the Magic Formula version' in str(error)
 
 
 @pytest.mark.parametrize('changes, key, what', [
@@ -225,3 +245,76 @@ def test_shipped_files_load_completely(path):
         c.values['PDY1'] = 2.0  # the coefficients of a model cannot change under it
     header = path.read_text().splitlines()[:12]
     assert any('Source of the values' in line for line in header)
+
+
+def test_every_problem_of_a_file_is_listed_in_one_error(tmp_path):
+    path = edited_tir(tmp_path, {'PDY1': 'abc', 'PCX1': '0', 'FNOMIN': '-1'},
+                      remove=['PKY1'], append='PDY9 0.5\n')
+    error = _error(path)
+    lines = str(error).splitlines()
+    assert lines[0] == f'{path}: MF 6.2 file (FITTYP 62 at line {line_of(path, "^FITTYP")}' \
+                       f'): 5 problems:'
+    expected = {f'{path}:{line_of(path, "^PDY9")}: PDY9: malformed line',
+                f'{path}:{line_of(path, "^PDY1")}: PDY1: expected a number',
+                f'{path}:{line_of(path, "^PCX1")}: PCX1: must be > 0, got 0',
+                f'{path}:{line_of(path, "^FNOMIN")}: FNOMIN: must be > 0, got -1',
+                f'{path}:{line_of(path, "^.LATERAL_COEFFICIENTS")}: PKY1: missing required'}
+    assert len(lines) == 6 and len(error.problems) == 5
+    assert all(any(line.startswith(start) for line in lines[1:]) for start in expected)
+
+
+def test_the_list_of_problems_is_capped(tmp_path):
+    bad = ''.join(f'BAD{i} 1 x\n' for i in range(40))
+    error = _error(edited_tir(tmp_path, append=bad))
+    lines = str(error).splitlines()
+    assert len(error.problems) == 40 and lines[0].endswith('40 problems:')
+    assert len(lines) == 1 + MAX_LISTED_PROBLEMS + 1
+    assert lines[-1] == f'... and {40 - MAX_LISTED_PROBLEMS} more problem(s)'
+
+
+def test_format_variants_real_files_use_are_accepted(tmp_path):
+    # A byte-order mark, a quoted number, empty values, an Adams (COMMENTS) sub-block with a
+    # {comment_string} table, and header-less rows in a section the model does not read.
+    text = CAR.read_text()
+    text = '\ufeff' + text.replace('FITTYP                   = 62', "FITTYP = '62'", 1)
+    assert "FITTYP = '62'" in text
+    text = text.replace('[UNITS]', "(COMMENTS)\n{comment_string}\n'a comment row'\n"
+                                   "'another $ one'\n[UNITS]", 1)
+    path = tmp_path / 'variants.tir'
+    path.write_text(text + 'ROAD_INCREMENT =\nWIDTH =     $ empty\n[SHAPE]\n 1.0 0.0\n'
+                           ' 0.9 1.0\n', encoding='utf-8')
+    model = make_model('mf61', tir_file=str(path))
+    tir = model.coefficients.tir
+    assert model.coefficients.fittyp == 62 and tir.entry('ROAD_INCREMENT') is None
+    assert set(tir.empty) == {'ROAD_INCREMENT', 'WIDTH'}
+    assert tir.tables['MDI_HEADER(COMMENTS)'] == (('a comment row',), ('another $ one',))
+    assert tir.tables['SHAPE'] == ((1.0, 0.0), (0.9, 1.0)) and 'SHAPE' in tir.headerless
+    reference = make_model('mf61')
+    args = (np.linspace(-0.3, 0.3, 7), 0.05, 4500.0)
+    for a, b in zip(reference.outputs(*args), model.outputs(*args)):
+        np.testing.assert_array_equal(a, b)
+
+
+def test_headerless_rows_in_a_section_the_model_reads_are_refused(tmp_path):
+    path = edited_tir(tmp_path, append='[LATERAL_COEFFICIENTS_TABLE]\n1 2\n')
+    assert make_model('mf61', tir_file=str(path))  # a section mf61 does not read
+    text = CAR.read_text().replace('[VERTICAL]\n', '[VERTICAL]\n 1.0 2.0\n', 1)
+    path.write_text(text)
+    error = _error(path)
+    assert error.line == line_of(path, r'^ 1\.0 2\.0') and '[VERTICAL]' in error.reason
+
+
+def test_an_empty_required_value_is_named_at_its_line(tmp_path):
+    path = edited_tir(tmp_path, {'FZMIN': ''})
+    error = _error(path)
+    assert (error.line, error.key) == (line_of(path, r'^FZMIN'), 'FZMIN')
+    assert 'missing required coefficient: the value is empty' in str(error)
+
+
+def test_strict_parse_raises_and_lenient_parse_keeps_the_problems():
+    text = '[A]\nX = 1\nX = 2\nJUNK LINE\n'
+    with pytest.raises(TirFileError) as info:
+        parse_tir(text, 'p.tir')
+    assert len(info.value.problems) == 2
+    tir = parse_tir(text, 'p.tir', strict=False)
+    assert [p.line for p in tir.problems] == [3, 4] and tir.number('X') == 1.0

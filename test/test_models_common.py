@@ -9,9 +9,9 @@ import pytest
 from tire_force_node.models import make_model, MAX_SLIP_ANGLE, MODEL_NAMES, TireModel
 
 ALL = list(MODEL_NAMES)
-# A .tir tyre (mf61) has ply steer and conicity, so its Fy is not odd in alpha; its symmetry
+# A .tir tyre (mf61, mf52) has ply steer and conicity, so its Fy is not odd in alpha; its symmetry
 # is the LEFT/RIGHT mirror, asserted in test_mf61_model.py.
-SYMMETRIC = [name for name in ALL if name != 'mf61']
+SYMMETRIC = [name for name in ALL if name not in ('mf61', 'mf52')]
 
 
 def test_model_names():

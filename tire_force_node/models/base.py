@@ -127,6 +127,9 @@ class TireModel:
     NAME: ClassVar[str] = ''
     DESCRIPTION: ClassVar[str] = ''
     PARAMETERS: ClassVar[Tuple[Parameter, ...]] = ()
+    #: Lowest slip ratio evaluated; lower ones are clamped to it. The ``.tir`` models
+    #: take any value (their files' KPUMIN clamps; below -1 the wheel spins backwards).
+    SLIP_RATIO_FLOOR: ClassVar[float] = MIN_SLIP_RATIO
 
     def __init__(self, **overrides: Any) -> None:
         """
@@ -170,7 +173,8 @@ class TireModel:
         """
         Evaluate Fx, Fy (N) and Mz (N*m) for broadcastable inputs.
 
-        :param slip_ratio: kappa, dimensionless; values below -1 are clamped to -1.
+        :param slip_ratio: kappa, dimensionless; values below ``SLIP_RATIO_FLOOR`` (-1
+            unless the model says otherwise) are clamped to it.
         :param slip_angle: alpha in rad; clamped to +-MAX_SLIP_ANGLE.
         :param normal_load: Fz in N; Fz <= 0 (wheel off the ground) gives zero output.
         :param speed: wheel-plane speed u in m/s (its magnitude is used).
@@ -180,8 +184,7 @@ class TireModel:
         return ForceResult(*self._evaluate_conditioned(
             self._evaluate, slip_ratio, slip_angle, normal_load, speed, camber))
 
-    @staticmethod
-    def _evaluate_conditioned(equations: Callable[[Inputs], Sequence[np.ndarray]],
+    def _evaluate_conditioned(self, equations: Callable[[Inputs], Sequence[np.ndarray]],
                               slip_ratio: ArrayLike, slip_angle: ArrayLike,
                               normal_load: ArrayLike, speed: ArrayLike,
                               camber: ArrayLike) -> Tuple[np.ndarray, ...]:
@@ -189,7 +192,7 @@ class TireModel:
         Return ``equations(inputs)`` for the conditioned inputs, zero where Fz <= 0.
 
         The conditioning of :meth:`forces`, for it and for models with more outputs:
-        broadcast, clamp kappa and alpha, take the speed's magnitude, and replace an
+        broadcast, clamp kappa (to ``SLIP_RATIO_FLOOR``) and alpha, take the speed's magnitude, and replace an
         unloaded sample's Fz by 1 N (:class:`Inputs`) whose outputs are then zeroed.
         """
         kappa, alpha, fz, u, gamma = np.broadcast_arrays(
@@ -197,7 +200,7 @@ class TireModel:
               (slip_ratio, slip_angle, normal_load, speed, camber)))
         loaded = fz > 0.0
         inputs = Inputs(
-            slip_ratio=np.maximum(kappa, MIN_SLIP_RATIO),
+            slip_ratio=np.maximum(kappa, self.SLIP_RATIO_FLOOR),
             slip_angle=np.minimum(np.maximum(alpha, -MAX_SLIP_ANGLE), MAX_SLIP_ANGLE),
             normal_load=np.where(loaded, fz, 1.0),
             speed=np.abs(u),

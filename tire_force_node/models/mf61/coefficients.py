@@ -1,11 +1,10 @@
 """
 The Magic Formula 6.1/6.2 coefficient set of a ``.tir`` file: which keys, defaults, checks.
 
-:func:`load_coefficients` reads a file with :mod:`.tir_file`, takes the keys the MF 6.1
-equations use (converted to SI with the file's ``[UNITS]``), fills the optional ones with
-their neutral defaults and checks the values a model cannot work with. Other keys
-(vertical stiffness, relaxation, turn slip, ADAMS settings, ...) stay in the parsed file
-and are not used.
+:data:`MF61_KEYS` is the :class:`~tire_force_node.models.tir_coefficients.KeySet` of the
+MF 6.1 equations; :func:`load_coefficients` reads a file with it. Other keys (vertical
+stiffness, relaxation, turn slip, ADAMS settings, ...) stay in the parsed file and are
+not used.
 
 Required keys: ``FITTYP``, ``LONGVL``, ``UNLOADED_RADIUS``, ``NOMPRES``, ``FNOMIN``,
 ``FZMIN``, ``FZMAX`` and the coefficients fixing the shape, peak and stiffness of each
@@ -16,62 +15,47 @@ curve (``REQUIRED`` below). Optional keys default to 0, scaling factors (``L*``)
 
 from __future__ import annotations
 
-from dataclasses import dataclass
 import math
 from pathlib import Path
-from types import MappingProxyType
-from typing import Dict, Mapping, Tuple, Union
+from typing import Dict, List, Tuple, Union
 
-from tire_force_node.models.mf61.tir_file import read_tir, TirFile, TirFileError
-
-#: FITTYP values this model evaluates, with their Magic Formula version.
-SUPPORTED_FITTYP = {61: 'MF 6.1', 62: 'MF 6.2'}
-#: FITTYP values that are recognised and refused.
-REFUSED_FITTYP = {5: 'MF 5.x', 6: 'MF 5.2', 21: 'MF 5.2', 52: 'MF 5.2'}
-
-_LENGTH = (1, 0, 0)
-_FORCE = (0, 1, 0)
-_PRESSURE = (-2, 1, 0)
-_SPEED = (1, 0, -1)
-_NONE = (0, 0, 0)
-
-
-def _keys(prefix: str, numbers: str) -> Tuple[str, ...]:
-    return tuple(f'{prefix}{n}' for n in numbers.split())
-
+from tire_force_node.models import tir_coefficients as tc
+from tire_force_node.models.tir_coefficients import (Coefficients, Dimension, FORCE, keys,
+                                                     KeySet, LENGTH, NONE, PRESSURE, SPEED)
+from tire_force_node.models.tir_file import Problem
 
 #: Per section: (key, dimension) of every key the equations use.
-SECTION_KEYS: Dict[str, Tuple[Tuple[str, Tuple[int, int, int]], ...]] = {
-    'MODEL': (('LONGVL', _SPEED), ('VXLOW', _SPEED)),
-    'DIMENSION': (('UNLOADED_RADIUS', _LENGTH),),
-    'OPERATING_CONDITIONS': (('INFLPRES', _PRESSURE), ('NOMPRES', _PRESSURE)),
-    'VERTICAL': (('FNOMIN', _FORCE),),
-    'INFLATION_PRESSURE_RANGE': (('PRESMIN', _PRESSURE), ('PRESMAX', _PRESSURE)),
-    'VERTICAL_FORCE_RANGE': (('FZMIN', _FORCE), ('FZMAX', _FORCE)),
-    'LONG_SLIP_RANGE': (('KPUMIN', _NONE), ('KPUMAX', _NONE)),
-    'SLIP_ANGLE_RANGE': (('ALPMIN', _NONE), ('ALPMAX', _NONE)),
-    'INCLINATION_ANGLE_RANGE': (('CAMMIN', _NONE), ('CAMMAX', _NONE)),
-    'SCALING_COEFFICIENTS': tuple((k, _NONE) for k in (
+SECTION_KEYS: Dict[str, Tuple[Tuple[str, Dimension], ...]] = {
+    'MODEL': (('LONGVL', SPEED), ('VXLOW', SPEED)),
+    'DIMENSION': (('UNLOADED_RADIUS', LENGTH),),
+    'OPERATING_CONDITIONS': (('INFLPRES', PRESSURE), ('NOMPRES', PRESSURE)),
+    'VERTICAL': (('FNOMIN', FORCE),),
+    'INFLATION_PRESSURE_RANGE': (('PRESMIN', PRESSURE), ('PRESMAX', PRESSURE)),
+    'VERTICAL_FORCE_RANGE': (('FZMIN', FORCE), ('FZMAX', FORCE)),
+    'LONG_SLIP_RANGE': (('KPUMIN', NONE), ('KPUMAX', NONE)),
+    'SLIP_ANGLE_RANGE': (('ALPMIN', NONE), ('ALPMAX', NONE)),
+    'INCLINATION_ANGLE_RANGE': (('CAMMIN', NONE), ('CAMMAX', NONE)),
+    'SCALING_COEFFICIENTS': tuple((k, NONE) for k in (
         'LFZO', 'LCX', 'LMUX', 'LEX', 'LKX', 'LHX', 'LVX', 'LCY', 'LMUY', 'LEY', 'LKY',
         'LKYC', 'LKZC', 'LHY', 'LVY', 'LTR', 'LRES', 'LXAL', 'LYKA', 'LVYKA', 'LS', 'LMX',
         'LVMX', 'LMY', 'LMUV')),
-    'LONGITUDINAL_COEFFICIENTS': tuple((k, _NONE) for k in (
-        _keys('PCX', '1') + _keys('PDX', '1 2 3') + _keys('PEX', '1 2 3 4')
-        + _keys('PKX', '1 2 3') + _keys('PHX', '1 2') + _keys('PVX', '1 2')
-        + _keys('PPX', '1 2 3 4') + _keys('RBX', '1 2 3') + _keys('RCX', '1')
-        + _keys('REX', '1 2') + _keys('RHX', '1'))),
-    'OVERTURNING_COEFFICIENTS': tuple((k, _NONE) for k in (
-        _keys('QSX', '1 2 3 4 5 6 7 8 9 10 11 12 13 14') + ('PPMX1',))),
-    'LATERAL_COEFFICIENTS': tuple((k, _NONE) for k in (
-        _keys('PCY', '1') + _keys('PDY', '1 2 3') + _keys('PEY', '1 2 3 4 5')
-        + _keys('PKY', '1 2 3 4 5 6 7') + _keys('PHY', '1 2') + _keys('PVY', '1 2 3 4')
-        + _keys('PPY', '1 2 3 4 5') + _keys('RBY', '1 2 3 4') + _keys('RCY', '1')
-        + _keys('REY', '1 2') + _keys('RHY', '1 2') + _keys('RVY', '1 2 3 4 5 6'))),
-    'ROLLING_COEFFICIENTS': tuple((k, _NONE) for k in _keys('QSY', '1 2 3 4 5 6 7 8')),
-    'ALIGNING_COEFFICIENTS': tuple((k, _NONE) for k in (
-        _keys('QBZ', '1 2 3 4 5 9 10') + _keys('QCZ', '1')
-        + _keys('QDZ', '1 2 3 4 6 7 8 9 10 11') + _keys('QEZ', '1 2 3 4 5')
-        + _keys('QHZ', '1 2 3 4') + _keys('PPZ', '1 2') + _keys('SSZ', '1 2 3 4'))),
+    'LONGITUDINAL_COEFFICIENTS': tuple((k, NONE) for k in (
+        keys('PCX', '1') + keys('PDX', '1 2 3') + keys('PEX', '1 2 3 4')
+        + keys('PKX', '1 2 3') + keys('PHX', '1 2') + keys('PVX', '1 2')
+        + keys('PPX', '1 2 3 4') + keys('RBX', '1 2 3') + keys('RCX', '1')
+        + keys('REX', '1 2') + keys('RHX', '1'))),
+    'OVERTURNING_COEFFICIENTS': tuple((k, NONE) for k in (
+        keys('QSX', '1 2 3 4 5 6 7 8 9 10 11 12 13 14') + ('PPMX1',))),
+    'LATERAL_COEFFICIENTS': tuple((k, NONE) for k in (
+        keys('PCY', '1') + keys('PDY', '1 2 3') + keys('PEY', '1 2 3 4 5')
+        + keys('PKY', '1 2 3 4 5 6 7') + keys('PHY', '1 2') + keys('PVY', '1 2 3 4')
+        + keys('PPY', '1 2 3 4 5') + keys('RBY', '1 2 3 4') + keys('RCY', '1')
+        + keys('REY', '1 2') + keys('RHY', '1 2') + keys('RVY', '1 2 3 4 5 6'))),
+    'ROLLING_COEFFICIENTS': tuple((k, NONE) for k in keys('QSY', '1 2 3 4 5 6 7 8')),
+    'ALIGNING_COEFFICIENTS': tuple((k, NONE) for k in (
+        keys('QBZ', '1 2 3 4 5 9 10') + keys('QCZ', '1')
+        + keys('QDZ', '1 2 3 4 6 7 8 9 10 11') + keys('QEZ', '1 2 3 4 5')
+        + keys('QHZ', '1 2 3 4') + keys('PPZ', '1 2') + keys('SSZ', '1 2 3 4'))),
 }
 
 #: Keys without which the equations are undefined.
@@ -83,104 +67,47 @@ REQUIRED = frozenset((
 ))
 
 #: Defaults (SI) of optional keys that are not 0 (scaling factors default to 1).
-_DEFAULTS: Dict[str, float] = {
+DEFAULTS: Dict[str, float] = {
     'VXLOW': 1.0, 'QSY7': 1.0, 'LMUV': 0.0, 'PRESMIN': 0.0, 'PRESMAX': math.inf,
     'KPUMIN': -math.inf, 'KPUMAX': math.inf, 'ALPMIN': -math.pi / 2,
     'ALPMAX': math.pi / 2, 'CAMMIN': -math.pi / 2, 'CAMMAX': math.pi / 2,
 }
-#: Keys that must be > 0.
-_POSITIVE = ('LONGVL', 'VXLOW', 'UNLOADED_RADIUS', 'NOMPRES', 'INFLPRES', 'FNOMIN', 'FZMAX',
-             'LFZO', 'LMUX', 'LMUY', 'PCX1', 'PCY1')
+#: Keys that must be > 0 (in every ``.tir`` model).
+POSITIVE = ('LONGVL', 'VXLOW', 'UNLOADED_RADIUS', 'FNOMIN', 'FZMAX', 'LFZO', 'LMUX', 'LMUY',
+            'PCX1', 'PCY1')
 #: (minimum key, maximum key) pairs that must satisfy minimum < maximum.
 RANGES = (('FZMIN', 'FZMAX'), ('KPUMIN', 'KPUMAX'), ('ALPMIN', 'ALPMAX'),
           ('CAMMIN', 'CAMMAX'))
 
 
-@dataclass(frozen=True)
-class Coefficients:
-    """
-    The MF 6.1 coefficients of one file, in SI units, plus its version and tyre side.
+def _pressure_checks(c: Coefficients) -> List[Problem]:
+    """Return the problems of the pressures: NOMPRES > 0, INFLPRES in its range."""
+    problems = []
+    low, high, nominal, inflation = (c[k] for k in ('PRESMIN', 'PRESMAX', 'NOMPRES',
+                                                    'INFLPRES'))
+    if any(math.isnan(v) for v in (low, high, nominal, inflation)):
+        return problems  # already reported where it was read
+    if not nominal > 0.0:
+        problems.append(Problem(c.line_of('NOMPRES'), 'NOMPRES', f'must be > 0, got '
+                                                                 f'{nominal:g}'))
+    # A single admissible pressure is allowed: a data set without pressure dependence.
+    if not low <= high:
+        problems.append(Problem(c.line_of('PRESMIN'), 'PRESMIN',
+                                f'must not exceed PRESMAX ({low:g} > {high:g})'))
+    elif not low <= inflation <= high:
+        problems.append(Problem(c.line_of('INFLPRES'), 'INFLPRES',
+                                f'{inflation:g} Pa is outside [PRESMIN, PRESMAX] = '
+                                f'[{low:g}, {high:g}] Pa'))
+    return problems
 
-    ``values`` holds every key of :data:`SECTION_KEYS` (defaults filled in), read-only;
-    ``tyre_side`` is ``'LEFT'`` or ``'RIGHT'`` (the file's ``TYRESIDE``, the side the
-    tyre was measured on); ``tir`` is the parsed file, unknown keys included.
-    """
 
-    path: str
-    fittyp: int
-    tyre_side: str
-    values: Mapping[str, float]
-    tir: TirFile
-
-    def __getitem__(self, key: str) -> float:
-        """Return coefficient ``key`` (SI)."""
-        return self.values[key]
-
-    def line_of(self, key: str) -> Union[int, None]:
-        """Return the line number where ``key`` is set, or None when defaulted."""
-        entry = self.tir.entry(key)
-        return entry.line if entry is not None else None
+#: The keys of the MF 6.1/6.2 equations (model ``mf61``).
+MF61_KEYS = KeySet(model='mf61', sections=SECTION_KEYS, required=REQUIRED,
+                   defaults=DEFAULTS, positive=POSITIVE, ranges=RANGES,
+                   same_as={'INFLPRES': 'NOMPRES'},
+                   checks=(tc.common_checks, _pressure_checks))
 
 
 def load_coefficients(path: Union[str, Path]) -> Coefficients:
-    """Read ``path`` and return its checked :class:`Coefficients`; raise TirFileError."""
-    return coefficients_from_tir(read_tir(path))
-
-
-def coefficients_from_tir(tir: TirFile) -> Coefficients:
-    """Return the checked :class:`Coefficients` of a parsed file; raise TirFileError."""
-    fittyp = _fittyp(tir)
-    values: Dict[str, float] = {}
-    for section, keys in SECTION_KEYS.items():
-        for key, dimension in keys:
-            default = None if key in REQUIRED else _DEFAULTS.get(
-                key, 1.0 if key.startswith('L') and key != 'LONGVL' else 0.0)
-            values[key] = tir.number(key, dimension, default=default, section=section)
-    if tir.entry('INFLPRES') is None:
-        values['INFLPRES'] = values['NOMPRES']
-    side = tir.string('TYRESIDE', default='LEFT', section='MODEL').strip().upper()
-    coefficients = Coefficients(str(tir.path), fittyp, side, MappingProxyType(values), tir)
-    _check(coefficients)
-    return coefficients
-
-
-def _fittyp(tir: TirFile) -> int:
-    entry = tir.entry('FITTYP')
-    if entry is None:
-        fmt = tir.entry('PROPERTY_FILE_FORMAT')
-        hint = (f'; PROPERTY_FILE_FORMAT {fmt.value!r} (line {fmt.line}) files are not '
-                f'MF 6.1/6.2' if fmt is not None else '')
-        raise tir.missing('FITTYP', 'MODEL', f'missing required entry{hint}')
-    number = tir.number('FITTYP')
-    if number not in SUPPORTED_FITTYP:
-        known = REFUSED_FITTYP.get(int(number), 'an unknown version') \
-            if number == int(number) else 'not an integer'
-        supported = ', '.join(f'{k} ({v})' for k, v in SUPPORTED_FITTYP.items())
-        raise TirFileError(tir.path, entry.line, 'FITTYP',
-                           f'{number:g} ({known}) is not supported; supported: {supported}')
-    return int(number)
-
-
-def _check(c: Coefficients) -> None:
-    """Raise TirFileError (file, line, key) for values the equations cannot use."""
-    def fail(key: str, reason: str) -> None:
-        raise TirFileError(c.path, c.line_of(key), key, reason)
-
-    if c.tyre_side not in ('LEFT', 'RIGHT'):
-        fail('TYRESIDE', f'must be LEFT or RIGHT, got {c.tyre_side!r}')
-    for key in _POSITIVE:
-        if not c[key] > 0.0:
-            fail(key, f'must be > 0, got {c[key]:g}')
-    if c['LMUV'] < 0.0:
-        fail('LMUV', f'must be >= 0, got {c["LMUV"]:g}')
-    if c['FZMIN'] < 0.0:
-        fail('FZMIN', f'must be >= 0, got {c["FZMIN"]:g}')
-    for low, high in RANGES:
-        if not c[low] < c[high]:
-            fail(low, f'must be below {high} ({c[low]:g} >= {c[high]:g})')
-    # A single admissible pressure is allowed: a data set without pressure dependence.
-    if not c['PRESMIN'] <= c['PRESMAX']:
-        fail('PRESMIN', f'must not exceed PRESMAX ({c["PRESMIN"]:g} > {c["PRESMAX"]:g})')
-    if not c['PRESMIN'] <= c['INFLPRES'] <= c['PRESMAX']:
-        fail('INFLPRES', f'{c["INFLPRES"]:g} Pa is outside [PRESMIN, PRESMAX] = '
-             f'[{c["PRESMIN"]:g}, {c["PRESMAX"]:g}] Pa')
+    """Read ``path`` and return its checked MF 6.1 :class:`Coefficients`; raise TirFileError."""
+    return tc.load_coefficients(path, MF61_KEYS)

@@ -1,8 +1,18 @@
 """
-Magic Formula 6.1 steady-state equations of forces and moments.
+Magic Formula 6.1 and 5.2 steady-state equations of forces and moments.
 
-Pacejka, Tire and Vehicle Dynamics, 3rd ed., 2012, eqs 4.E1-4.E78; Mz, Mx and My in the
-MF-Tyre 6.1 form that MFeval follows.
+Pacejka, Tire and Vehicle Dynamics, 3rd ed., 2012, eqs 4.E1-4.E78, in the forms of
+MFeval 4.0's solver where MFeval departs from the book to match TNO's solver (Besselink,
+Schmeitz & Pacejka 2010, "An improved Magic Formula/Swift tyre model that can handle
+inflation pressure changes", Vehicle System Dynamics 48 sup1, eqs A54-A60 and the draft's
+eq 49): Bt (A58), Dt (A60), the equivalent slip angles (A54, A55), the moment arm s (A56),
+Mx (draft eq 49) and My (A48), with MFeval's low-speed handling of My.
+
+The same code evaluates MF 5.2 / PAC2002 files (``mf52``), switching as MFeval does for
+FITTYP 6 at its three MF 5.2 forms: the camber shift SHy = ... + PHY3 gamma* LKYC, the
+combined aligning torque Mz = -t (Fy - SVyk) + Mzr + s Fx and the rolling resistance
+My = -R0 Fz LMY (QSY1 + QSY2 Fx/Fz0 + QSY3 |Vx/V0| + QSY4 (Vx/V0)^4). Its files have no
+pressure terms (``Settings.pressure_ratio`` 1, the PP* coefficients 0).
 
 Written once against an ``ops`` namespace of elementary functions, so the same code runs
 vectorized on numpy arrays (:data:`NUMPY_OPS`) and per sample on Python floats
@@ -29,7 +39,7 @@ from typing import Any, NamedTuple
 import numpy as np
 
 from tire_force_node.models.magic_formula import magic_formula
-from tire_force_node.models.mf61.coefficients import Coefficients
+from tire_force_node.models.tir_coefficients import Coefficients
 
 #: Small number of the book (4.E6a) keeping denominators away from zero.
 EPSILON = 1e-6
@@ -67,14 +77,16 @@ class Settings:
     """
     The run-time settings of an evaluation.
 
-    ``pressure`` in Pa (already resolved, within the file's range); ``friction_scale``
-    multiplies LMUX and LMUY; ``mirror`` evaluates the file's tyre mirrored (mounted on
-    the side opposite to its TYRESIDE).
+    ``pressure_ratio`` is the inflation pressure over NOMPRES (already resolved, within
+    the file's range; 1 for MF 5.2); ``friction_scale`` multiplies LMUX and LMUY;
+    ``mirror`` evaluates the file's tyre mirrored (mounted on the side opposite to its
+    TYRESIDE); ``mf52`` selects the MF 5.2 forms of SHy, Mz and My.
     """
 
-    pressure: float
+    pressure_ratio: float
     friction_scale: float
     mirror: bool
+    mf52: bool = False
 
 
 class Outputs(NamedTuple):
@@ -104,39 +116,45 @@ def weighting(x: Any, b: Any, c: Any, e: Any, ops: Any) -> Any:
 def evaluate(c: Coefficients, kappa: Any, alpha: Any, gamma: Any, fz: Any, speed: Any,
              settings: Settings, ops: Any = NUMPY_OPS) -> Outputs:
     """
-    Evaluate the MF 6.1 forces and moments.
+    Evaluate the MF 6.1 (or, with ``settings.mf52``, MF 5.2) forces and moments.
 
-    :param kappa: slip ratio (>= -1); clamped to [KPUMIN, KPUMAX].
-    :param alpha: slip angle in rad; clamped to [ALPMIN, ALPMAX].
+    As MFeval, the low-speed reductions act on the inputs first and the file's ranges
+    clamp the result (MFeval's parseInputs).
+
+    :param kappa: slip ratio, any value (< -1: the wheel spins backwards); below VXLOW
+        scaled by Vcx/VXLOW, then clamped to [KPUMIN, KPUMAX].
+    :param alpha: slip angle in rad; scaled by (Vcx + |Vsy|)/VXLOW where that is below 1,
+        then clamped to [ALPMIN, ALPMAX].
     :param gamma: inclination (camber) in rad; clamped to [CAMMIN, CAMMAX].
-    :param fz: normal load in N, > 0. Above FZMAX the load is held at FZMAX; below FZMIN
-        the equations are evaluated at FZMIN and every output is scaled by Fz/FZMIN, so
-        the forces fade to zero with the load instead of jumping.
-    :param speed: wheel-plane speed Vcx in m/s, >= 0. Below VXLOW the slip ratio is scaled
-        by Vcx/VXLOW, the slip angle by (Vcx + |Vsy|)/VXLOW where that is below 1, and the
-        curve shifts, trail, residual torque and rolling resistance by
-        (1 - cos(pi Vcx/VXLOW))/2 (MFeval's low-speed handling; My added here).
+    :param fz: normal load in N, > 0. Above FZMAX the load is held at FZMAX (My: not, as
+        MFeval); below FZMIN the equations are evaluated at FZMIN and every output is
+        scaled by Fz/FZMIN, so the forces fade to zero with the load instead of jumping.
+    :param speed: wheel-plane speed Vcx in m/s, >= 0. Below VXLOW the curve shifts,
+        trail and residual torque are scaled by (1 - cos(pi Vcx/VXLOW))/2 and My by
+        sin(pi/2 Vw/VXLOW) while the wheel speed Vw = (1 + kappa) Vcx is within
+        +-VXLOW (MFeval's low-speed handling).
     :return: :class:`Outputs` (mirrored back when ``settings.mirror``).
     """
     side = -1.0 if settings.mirror else 1.0
-    alpha = ops.clip(side * alpha, c['ALPMIN'], c['ALPMAX'])
     gamma = ops.clip(side * gamma, c['CAMMIN'], c['CAMMAX'])
-    kappa = ops.clip(kappa, c['KPUMIN'], c['KPUMAX'])
     fz_min = c['FZMIN']
     load = ops.clip(fz, fz_min, c['FZMAX'])
     fade = ops.where(fz < fz_min, fz / fz_min, 1.0) if fz_min > 0.0 else 1.0
 
     vxlow = c['VXLOW']
     low = speed < vxlow
-    kappa = kappa * ops.where(low, speed / vxlow, 1.0)
+    wheel_speed = (1.0 + kappa) * speed
+    kappa = ops.clip(kappa * ops.where(low, speed / vxlow, 1.0), c['KPUMIN'], c['KPUMAX'])
     smooth = ops.where(low, 0.5 * (1.0 - ops.cos(math.pi * speed / vxlow)), 1.0)
+    alpha = side * alpha
     speed_sum = speed * (1.0 + ops.abs(ops.tan(alpha)))
-    alpha = alpha * ops.where(speed_sum < vxlow, speed_sum / vxlow, 1.0)
+    alpha = ops.clip(alpha * ops.where(speed_sum < vxlow, speed_sum / vxlow, 1.0),
+                     c['ALPMIN'], c['ALPMAX'])
 
     # Basic quantities (4.E1-4.E8, Amu = 1 as TNO and MFeval: lambda' = lambda*).
     fz0p = c['LFZO'] * c['FNOMIN']
     dfz = (load - fz0p) / fz0p
-    dpi = (settings.pressure - c['NOMPRES']) / c['NOMPRES']
+    dpi = settings.pressure_ratio - 1.0
     alpha_s = ops.tan(alpha)
     gamma_s = ops.sin(gamma)
     lmux = c['LMUX'] * settings.friction_scale
@@ -164,8 +182,8 @@ def evaluate(c: Coefficients, kappa: Any, alpha: Any, gamma: Any, fz: Any, speed
     fx0 = magic_formula(kappa_x, bx, cx, dx, ex, ops) + svx
 
     # Pure lateral slip (4.E19-4.E30), with camber and at zero camber (for Mz, 4.E32).
-    lat = _lateral(c, ops, alpha_s, gamma_s, load, dfz, dpi, lmuy, smooth)
-    lat0 = _lateral(c, ops, alpha_s, 0.0, load, dfz, dpi, lmuy, smooth)
+    lat = _lateral(c, ops, alpha_s, gamma_s, load, dfz, dpi, lmuy, smooth, settings.mf52)
+    lat0 = _lateral(c, ops, alpha_s, 0.0, load, dfz, dpi, lmuy, smooth, settings.mf52)
 
     # Combined slip Fx (4.E50-4.E57).
     bxa = ((c['RBX1'] + c['RBX3'] * gamma_s * gamma_s) * ops.cos(ops.atan(c['RBX2'] * kappa))
@@ -209,18 +227,31 @@ def evaluate(c: Coefficients, kappa: Any, alpha: Any, gamma: Any, fz: Any, speed
     mzr0 = dr * ops.cos(ops.atan(br * alpha_r)) * smooth
     mz0 = -t0 * lat0.fy0 + mzr0
 
+    # Equivalent slip angles: MFeval's A54/A55, atan(sqrt(tan^2 a + (Kxk/Kya' k)^2)),
+    # not the book's 4.E77/4.E78 sqrt(a^2 + ...), which differ from TNO at negative camber.
     stiffness_ratio = kxk / kya_p * kappa
     ratio_sq = stiffness_ratio * stiffness_ratio
-    alpha_t_eq = ops.sqrt(alpha_t * alpha_t + ratio_sq) * ops.sgn(alpha_t)
-    alpha_r_eq = ops.sqrt(alpha_r * alpha_r + ratio_sq) * ops.sgn(alpha_r)
+    tan_t = ops.tan(alpha_t)
+    tan_r = ops.tan(alpha_r)
+    alpha_t_eq = ops.atan(ops.sqrt(tan_t * tan_t + ratio_sq)) * ops.sgn(alpha_t)
+    alpha_r_eq = ops.atan(ops.sqrt(tan_r * tan_r + ratio_sq)) * ops.sgn(alpha_r)
     t = magic_cosine(alpha_t_eq, bt, ct, dt, et, ops) * trail_scale
     mzr = dr * ops.cos(ops.atan(br * alpha_r_eq)) * smooth
-    s = r0 * (c['SSZ1'] + c['SSZ2'] * (fy / fz0p) + (c['SSZ3'] + c['SSZ4'] * dfz) * gamma_s) \
-        * c['LS']
-    mz = -t * gyk * lat0.fy0 + mzr + s * fx
+    # Moment arm of Fx: MFeval's A56, Fy over the unscaled FNOMIN and gamma itself (the
+    # book's 4.E76 has Fz0' = LFZO FNOMIN and gamma* = sin gamma).
+    s = r0 * (c['SSZ1'] + c['SSZ2'] * (fy / c['FNOMIN']) + (c['SSZ3'] + c['SSZ4'] * dfz)
+              * gamma) * c['LS']
+    # MF 5.2 (MF-Tyre equation manual, MFeval FITTYP 6): the trail acts on Fy - SVyk;
+    # MF 6.1 (4.E71, 4.E74): on Fy' = Gyk Fy0 at zero camber.
+    lateral_for_trail = fy - svyk if settings.mf52 else gyk * lat0.fy0
+    mz = -t * lateral_for_trail + mzr + s * fx
 
     mx = _overturning(c, ops, load, gamma, fy, dpi)
-    my = _rolling(c, ops, load, gamma, fx, speed, settings.pressure) * smooth
+    # My at the load as given (MFeval: the unclamped Fz; below FZMIN the fade applies).
+    my_load = ops.where(fz > fz_min, fz, fz_min)
+    rolling = _rolling_mf52 if settings.mf52 else _rolling
+    my = (rolling(c, ops, my_load, gamma, fx, speed, settings.pressure_ratio)
+          * _rolling_low_speed(ops, wheel_speed, vxlow))
 
     return Outputs(fx * fade, side * fy * fade, side * mx * fade, my * fade,
                    side * mz * fade, fx0 * fade, side * lat.fy0 * fade, side * mz0 * fade)
@@ -242,7 +273,7 @@ class _Lateral(NamedTuple):
 
 
 def _lateral(c: Coefficients, ops: Any, alpha_s: Any, gamma_s: Any, load: Any, dfz: Any,
-             dpi: float, lmuy: Any, smooth: Any) -> _Lateral:
+             dpi: float, lmuy: Any, smooth: Any, mf52: bool) -> _Lateral:
     """Return the pure lateral force Fy0 (4.E19-4.E30) and its curve factors."""
     kya = (c['PKY1'] * c['LFZO'] * c['FNOMIN'] * (1.0 + c['PPY1'] * dpi)
            * (1.0 - c['PKY3'] * ops.abs(gamma_s))
@@ -253,7 +284,12 @@ def _lateral(c: Coefficients, ops: Any, alpha_s: Any, gamma_s: Any, load: Any, d
     kyg0 = load * (c['PKY6'] + c['PKY7'] * dfz) * (1.0 + c['PPY5'] * dpi) * c['LKYC']
     svyg = load * (c['PVY3'] + c['PVY4'] * dfz) * gamma_s * c['LKYC'] * lmuy
     kya_p = kya + EPSILON * ops.sgn(kya)
-    shy = ((c['PHY1'] + c['PHY2'] * dfz) * c['LHY'] + (kyg0 * gamma_s - svyg) / kya_p) * smooth
+    if mf52:
+        # MF 5.2 camber shift (MF-Tyre equation manual; MFeval for FITTYP 6).
+        camber_shift = c['PHY3'] * gamma_s * c['LKYC']
+    else:
+        camber_shift = (kyg0 * gamma_s - svyg) / kya_p  # 4.E27
+    shy = ((c['PHY1'] + c['PHY2'] * dfz) * c['LHY'] + camber_shift) * smooth
     svy = (load * (c['PVY1'] + c['PVY2'] * dfz) * c['LVY'] * lmuy + svyg) * smooth
     alpha_y = alpha_s + shy
     cy = c['PCY1'] * c['LCY']
@@ -298,15 +334,37 @@ def _overturning(c: Coefficients, ops: Any, load: Any, gamma: Any, fy: Any,
 
 
 def _rolling(c: Coefficients, ops: Any, load: Any, gamma: Any, fx: Any, speed: Any,
-             pressure: float) -> Any:
-    """Return the rolling resistance moment My in N*m, negative when rolling forward."""
+             pressure_ratio: float) -> Any:
+    """Return the MF 6.1 rolling resistance moment My (A48) in N*m, < 0 rolling forward."""
     fz0 = c['FNOMIN']
     v = speed / c['LONGVL']
     v2 = v * v
     return (-c['UNLOADED_RADIUS'] * fz0 * c['LMY']
             * (c['QSY1'] + c['QSY2'] * fx / fz0 + c['QSY3'] * v + c['QSY4'] * v2 * v2
                + (c['QSY5'] + c['QSY6'] * load / fz0) * gamma * gamma)
-            * (load / fz0) ** c['QSY7'] * (pressure / c['NOMPRES']) ** c['QSY8'])
+            * (load / fz0) ** c['QSY7'] * pressure_ratio ** c['QSY8'])
+
+
+def _rolling_mf52(c: Coefficients, ops: Any, load: Any, gamma: Any, fx: Any, speed: Any,
+                  pressure_ratio: float) -> Any:
+    """Return the MF 5.2 rolling resistance moment My in N*m (no camber, no pressure)."""
+    fz0 = c['FNOMIN']
+    v = speed / c['LONGVL']
+    v2 = v * v
+    return (-c['UNLOADED_RADIUS'] * load * c['LMY']
+            * (c['QSY1'] + c['QSY2'] * fx / fz0 + c['QSY3'] * v + c['QSY4'] * v2 * v2))
+
+
+def _rolling_low_speed(ops: Any, wheel_speed: Any, vxlow: float) -> Any:
+    """
+    Return MFeval's low-speed factor of My: sin(pi/2 Vw/VXLOW) for |Vw| < VXLOW, else sgn Vw.
+
+    ``wheel_speed`` Vw = (1 + kappa) Vcx, the speed of the wheel's circumference: My fades
+    to 0 as the wheel stops turning and reverses when it spins backwards (kappa < -1),
+    at every vehicle speed.
+    """
+    ratio = wheel_speed / vxlow
+    return ops.where(ops.abs(ratio) < 1.0, ops.sin(0.5 * math.pi * ratio), ops.sgn(ratio))
 
 
 def _nonzero(x: Any, ops: Any) -> Any:
