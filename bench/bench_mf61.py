@@ -33,9 +33,12 @@ def main() -> None:
     parser.add_argument('--samples', type=int, default=1_000_000)
     parser.add_argument('--loop-samples', type=int, default=100_000,
                         help='points timed in the per-sample loop (0: all)')
-    parser.add_argument('--tir-file', default='car_205_60R15.tir')
+    parser.add_argument('--model', choices=('mf61', 'mf52'), default='mf61',
+                        help='the .tir model (both run the same evaluate())')
+    parser.add_argument('--tir-file', default=None,
+                        help="the model's file (default: its shipped default)")
     args = parser.parse_args()
-    model = make_model('mf61', tir_file=args.tir_file)
+    model = make_model(args.model, **({'tir_file': args.tir_file} if args.tir_file else {}))
     c, settings = model.coefficients, model.settings
     points = random_points(args.samples)
     kappa, alpha, gamma, load, speed = points.T
@@ -55,7 +58,8 @@ def main() -> None:
     max_diff = float(np.max(np.abs(loop_array - vector_array)))
     vector_rate = args.samples / vector_s
     loop_rate = n_loop / loop_s
-    print(f'mf61 {args.tir_file}: combined slip, Fx Fy Mx My Mz (+ pure-slip Fx0 Fy0 Mz0)')
+    print(f'{args.model} {model.parameters["tir_file"]}: combined slip, Fx Fy Mx My Mz '
+          f'(+ pure-slip Fx0 Fy0 Mz0)')
     print(f'vectorized numpy : {args.samples:>9d} samples in {vector_s:8.3f} s = '
           f'{vector_rate:12.0f} samples/s')
     print(f'per-sample loop  : {n_loop:>9d} samples in {loop_s:8.3f} s = '

@@ -170,9 +170,9 @@
       #   other than TYRESIDE mirrors the tyre; allowed: one of file, left, right
       tyre_side: file
     mf52:
-      # mf52: Tyre property file (.tir, FITTYP 6 or 21, or PROPERTY_FILE_FORMAT 'PAC2002'): the
-      #   name of a shipped file (car_205_60R15.tir, van_185_80R14.tir, van_185_80R14_mf52.tir) or
-      #   a path; allowed: a string
+      # mf52: Tyre property file (.tir, FITTYP 6 or 21, or PROPERTY_FILE_FORMAT PAC2002): the name
+      #   of a shipped file (car_205_60R15.tir, van_185_80R14.tir, van_185_80R14_mf52.tir) or a
+      #   path; allowed: a string
       tir_file: van_185_80R14_mf52.tir
       # mf52: Road friction scale: multiplies LMUX and LMUY of the file (peak friction), keeps the
       #   slip stiffness; unit: dimensionless; allowed: (0, 3]

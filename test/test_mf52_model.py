@@ -52,8 +52,8 @@ def test_without_camber_mf52_equals_mf61_on_the_same_coefficients():
 
 def test_with_camber_the_mf52_forms_differ_from_mf61():
     a = make_model('mf52').outputs(0.05, 0.02, 3800.0, SPEED, camber=0.05)
-    b = make_model('mf61', tir_file='van_185_80R14.tir').outputs(0.05, 0.02, 3800.0, SPEED,
-                                                                  camber=0.05)
+    mf61 = make_model('mf61', tir_file='van_185_80R14.tir')
+    b = mf61.outputs(0.05, 0.02, 3800.0, SPEED, camber=0.05)
     assert float(a.fx) == pytest.approx(float(b.fx), rel=1e-12)  # Fx has no PHY3
     assert abs(float(a.fy - b.fy)) > 1.0 and abs(float(a.mz - b.mz)) > 0.1
 
@@ -87,15 +87,17 @@ def test_rolling_resistance_by_hand(tmp_path):
     fz, v = 5000.0, 30.0
     out = model.outputs(0.05, 0.01, fz, v, camber=0.08)
     ratio = v / c['LONGVL']
-    my = -c['UNLOADED_RADIUS'] * fz * 1.2 * (c['QSY1'] + 0.01 * float(out.fx) / c['FNOMIN']
-                                              + 0.002 * ratio + 0.0005 * ratio ** 4)
+    bracket = (c['QSY1'] + 0.01 * float(out.fx) / c['FNOMIN'] + 0.002 * ratio
+               + 0.0005 * ratio ** 4)
+    my = -c['UNLOADED_RADIUS'] * fz * 1.2 * bracket
     assert float(out.my) == pytest.approx(my, rel=1e-12)
 
 
 def test_combined_aligning_torque_uses_fy_minus_svyk(tmp_path):
     # MF 5.2: Mz = -t (Fy - SVyk) + Mzr + s Fx. With the trail made independent of camber
-    # (also Kya: PKY3 = 0) and SVyk = 0 (RVY* = 0), the trail's torque (Mz minus Mz at QDZ1 = QDZ2 = 0) over
-    # the cambered Fy is -t, the same at every camber; MF 6.1 (-t Gyk Fy0 at gamma = 0)
+    # (also Kya: PKY3 = 0) and SVyk = 0 (RVY* = 0), the trail's torque (Mz minus Mz at
+    # QDZ1 = QDZ2 = 0) over the cambered Fy is -t, the same at every camber; MF 6.1
+    # (-t Gyk Fy0 at gamma = 0)
     # would not follow Fy's camber shift.
     flat = {'QDZ3': '0', 'QDZ4': '0', 'QBZ4': '0', 'QBZ5': '0', 'QHZ3': '0', 'QHZ4': '0',
             'QEZ5': '0', 'PKY3': '0', 'RVY1': '0', 'RVY2': '0', 'RVY3': '0'}

@@ -59,7 +59,7 @@ def test_moment_arm_of_fx_is_mfevals_a56(tmp_path, changes):
     gamma, fz = math.radians(-5.0), 3800.0
     out = model.outputs(0.1, 0.0, fz, speed=20.0, camber=gamma)
     base = make_model('mf61', tir_file=str(no_arm)).outputs(0.1, 0.0, fz, speed=20.0,
-                                                             camber=gamma)
+                                                            camber=gamma)
     dfz = (fz - c['LFZO'] * c['FNOMIN']) / (c['LFZO'] * c['FNOMIN'])
     s = c['UNLOADED_RADIUS'] * (c['SSZ1'] + c['SSZ2'] * float(out.fy) / c['FNOMIN']
                                 + (c['SSZ3'] + c['SSZ4'] * dfz) * gamma) * c['LS']

@@ -34,7 +34,6 @@ def _dfz(c, fz):
 
 
 def _dpi(model):
-    c = model.coefficients
     return model.settings.pressure_ratio - 1.0
 
 

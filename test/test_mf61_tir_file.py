@@ -8,9 +8,9 @@ import pytest
 
 from tire_force_node.models import make_model
 from tire_force_node.models.mf61.coefficients import load_coefficients
-from tire_force_node.models.tir_model import DATA_DIR, resolve_tir_path, shipped_tir_files
 from tire_force_node.models.tir_file import (MAX_LISTED_PROBLEMS, parse_tir, read_tir,
-                                            TirFileError)
+                                             TirFileError)
+from tire_force_node.models.tir_model import DATA_DIR, resolve_tir_path, shipped_tir_files
 
 SAMPLE = """\
 [MDI_HEADER]
@@ -164,7 +164,7 @@ def test_mf52_file_is_refused_naming_mf52(tmp_path, edit):
     path = edited_tir(tmp_path, edit)
     error = _error(path)
     assert (error.line, error.key) == (line_of(path, r'^FITTYP'), 'FITTYP')
-    assert "MF 5.2 file (FITTYP 6 at line" in str(error) or 'FITTYP 21' in str(error)
+    assert 'MF 5.2 file (FITTYP 6 at line' in str(error) or 'FITTYP 21' in str(error)
     assert "is evaluated by model 'mf52', not 'mf61'" in str(error)
 
 

@@ -1,4 +1,4 @@
-"""Every public .tir file of the shared corpus against its outcome in docs/tir_corpus_outcomes.md."""
+"""Every public .tir file of the shared corpus against its outcome in the docs' table."""
 
 from pathlib import Path
 from typing import Dict, Tuple

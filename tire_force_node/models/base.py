@@ -192,8 +192,9 @@ class TireModel:
         Return ``equations(inputs)`` for the conditioned inputs, zero where Fz <= 0.
 
         The conditioning of :meth:`forces`, for it and for models with more outputs:
-        broadcast, clamp kappa (to ``SLIP_RATIO_FLOOR``) and alpha, take the speed's magnitude, and replace an
-        unloaded sample's Fz by 1 N (:class:`Inputs`) whose outputs are then zeroed.
+        broadcast, clamp kappa (to ``SLIP_RATIO_FLOOR``) and alpha, take the speed's
+        magnitude, and replace an unloaded sample's Fz by 1 N (:class:`Inputs`) whose
+        outputs are then zeroed.
         """
         kappa, alpha, fz, u, gamma = np.broadcast_arrays(
             *(np.asarray(v, dtype=float) for v in

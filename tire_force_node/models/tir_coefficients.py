@@ -28,7 +28,7 @@ NONE = (0, 0, 0)
 
 
 def keys(prefix: str, numbers: str) -> Tuple[str, ...]:
-    """Return ``prefix`` + each of the space-separated ``numbers``: keys('QSX', '1 2')."""
+    """Return the keys ``prefix`` + each space-separated number: QSX1, QSX2 for 'QSX', '1 2'."""
     return tuple(f'{prefix}{n}' for n in numbers.split())
 
 

@@ -337,10 +337,8 @@ def _rolling(c: Coefficients, ops: Any, load: Any, gamma: Any, fx: Any, speed: A
              pressure_ratio: float) -> Any:
     """Return the MF 6.1 rolling resistance moment My (A48) in N*m, < 0 rolling forward."""
     fz0 = c['FNOMIN']
-    v = speed / c['LONGVL']
-    v2 = v * v
     return (-c['UNLOADED_RADIUS'] * fz0 * c['LMY']
-            * (c['QSY1'] + c['QSY2'] * fx / fz0 + c['QSY3'] * v + c['QSY4'] * v2 * v2
+            * (_rolling_terms(c, fx, speed)
                + (c['QSY5'] + c['QSY6'] * load / fz0) * gamma * gamma)
             * (load / fz0) ** c['QSY7'] * pressure_ratio ** c['QSY8'])
 
@@ -348,11 +346,14 @@ def _rolling(c: Coefficients, ops: Any, load: Any, gamma: Any, fx: Any, speed: A
 def _rolling_mf52(c: Coefficients, ops: Any, load: Any, gamma: Any, fx: Any, speed: Any,
                   pressure_ratio: float) -> Any:
     """Return the MF 5.2 rolling resistance moment My in N*m (no camber, no pressure)."""
-    fz0 = c['FNOMIN']
+    return -c['UNLOADED_RADIUS'] * load * c['LMY'] * _rolling_terms(c, fx, speed)
+
+
+def _rolling_terms(c: Coefficients, fx: Any, speed: Any) -> Any:
+    """Return QSY1 + QSY2 Fx/Fz0 + QSY3 |Vx/V0| + QSY4 (Vx/V0)^4, common to both forms."""
     v = speed / c['LONGVL']
     v2 = v * v
-    return (-c['UNLOADED_RADIUS'] * load * c['LMY']
-            * (c['QSY1'] + c['QSY2'] * fx / fz0 + c['QSY3'] * v + c['QSY4'] * v2 * v2))
+    return c['QSY1'] + c['QSY2'] * fx / c['FNOMIN'] + c['QSY3'] * v + c['QSY4'] * v2 * v2
 
 
 def _rolling_low_speed(ops: Any, wheel_speed: Any, vxlow: float) -> Any:

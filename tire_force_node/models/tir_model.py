@@ -18,8 +18,8 @@ import numpy as np
 
 from tire_force_node.models.base import (ArrayLike, Inputs, MAX_SLIP_ANGLE, Parameter,
                                          TireModel)
-from tire_force_node.models.tir_equations import evaluate, Outputs, Settings
 from tire_force_node.models.tir_coefficients import Coefficients
+from tire_force_node.models.tir_equations import evaluate, Outputs, Settings
 
 #: Folder of the ``.tir`` files shipped with the package.
 DATA_DIR = Path(__file__).resolve().parents[1] / 'data'

@@ -29,8 +29,8 @@ class MF52(TirModel):
     NAME = 'mf52'
     DESCRIPTION = 'Pacejka Magic Formula 5.2 / PAC2002 from a .tir property file'
     PARAMETERS = (
-        tir_file_parameter(DEFAULT_TIR_FILE, "FITTYP 6 or 21, or PROPERTY_FILE_FORMAT "
-                                             "'PAC2002'"),
+        tir_file_parameter(DEFAULT_TIR_FILE, 'FITTYP 6 or 21, or PROPERTY_FILE_FORMAT '
+                                             'PAC2002'),
     ) + COMMON_PARAMETERS
 
     def _load(self, path: Path) -> Coefficients:
