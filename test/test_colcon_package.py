@@ -69,15 +69,18 @@ COLCON_TESTS = ('flake8', 'pep257', 'test_node_process', 'test_bag_replay', 'tes
 
 
 def test_colcon_test_runs_the_suite_against_the_install_tree(colcon_ws):
-    run([str(COLCON), 'test', '--base-paths', str(ROOT), '--build-base',
+    tested = subprocess.run(
+        [str(COLCON), 'test', '--base-paths', str(ROOT), '--build-base',
          str(colcon_ws / 'build'), '--install-base', str(colcon_ws / 'install'),
          '--return-code-on-test-failure', '--pytest-args', '-k', ' or '.join(COLCON_TESTS)],
-        cwd=colcon_ws, env=dict(os.environ, TIRE_FORCE_EXPECT_PREFIX=str(
-            colcon_ws / 'install' / PACKAGE)))
-    result = run([str(COLCON), 'test-result', '--test-result-base',
-                  str(colcon_ws / 'build')], cwd=colcon_ws)
+        cwd=colcon_ws, capture_output=True, text=True, timeout=900,
+        env=dict(os.environ, TIRE_FORCE_EXPECT_PREFIX=str(colcon_ws / 'install' / PACKAGE)))
+    # test-result fails (and the assertion shows which tests failed) when any did.
+    result = subprocess.run([str(COLCON), 'test-result', '--verbose', '--test-result-base',
+                             str(colcon_ws / 'build')], cwd=colcon_ws, capture_output=True,
+                            text=True, timeout=60)
     summary = result.stdout.strip().splitlines()[-1]
-    assert ' 0 errors, 0 failures' in summary, result.stdout
+    assert tested.returncode == 0 and ' 0 errors, 0 failures' in summary, result.stdout
     assert int(summary.split()[1]) >= 40, summary  # the selected tests ran, not 0 of them
 
 

@@ -2,9 +2,10 @@
 The docs cannot drift from the code: every command a page shows is run here.
 
 Each ```sh block of README.md and docs/*.md runs, block after block of one page in one
-bash script, in a temporary directory that has the repository's ``config/`` (a page makes
-the files its later commands use). The venv's console scripts are on PATH, and ``ros2`` is
-``test/doc_ros2_shim.py`` (no ros2cli on PyPI: it calls the same parameter services). A line
+bash script, in a temporary directory that has the repository's ``config/`` and ``bench/``
+and the running venv as ``.venv`` (a page makes the files its later commands use). The
+venv's console scripts are on PATH, and ``ros2`` is ``test/doc_ros2_shim.py`` (no ros2cli
+on PyPI: it calls the same parameter services). A line
 ``# doc-test: COMMAND`` replaces the command right below it (a benchmark with smaller
 sizes). Each ```python block runs too, those of one page in one namespace.
 """
@@ -67,6 +68,8 @@ def page_id(page):
 @pytest.mark.parametrize('page', [p for p in PAGES if blocks(p, 'sh')], ids=page_id)
 def test_shell_commands_of_the_page_run(page, tmp_path):
     (tmp_path / 'config').symlink_to(ROOT / 'config')
+    (tmp_path / 'bench').symlink_to(ROOT / 'bench')
+    (tmp_path / '.venv').symlink_to(sys.prefix)  # the commands say .venv/bin/python
     env = dict(os.environ, DOC_TEST_PYTHON=sys.executable,
                PATH=os.pathsep.join([str(ROOT / 'test' / 'doc_shim'),
                                      str(Path(sys.executable).parent), os.environ['PATH']]))

@@ -8,4 +8,6 @@ decoding of fixed-layout CDR), ``decode`` (topics to arrays with the shared conv
 checked while parsing), ``scenarios`` and ``make_bag`` (synthetic bags), ``samples``
 (inputs paired as the node pairs them), ``metrics``, ``comparison``, ``report`` and
 ``compare`` (the offline comparison), ``replay`` (the only module that needs rclpy).
+May import the models, ``messages``, ``common``, the paper's definitions and, for the
+replay and the pairing rule it must follow, the node's ``wheel_inputs``.
 """

@@ -9,4 +9,5 @@ Fitting tire-model parameters to data: data sources, the least-squares problem, 
 * :mod:`tire_force_node.fitting.cli`: the ``tire_force_fit`` console script.
 
 The fit evaluates the models of :mod:`tire_force_node.models` only; it has no equations.
+May import the models, ``common``, the paper's sweeps and the bag tools' reader; no ROS.
 """

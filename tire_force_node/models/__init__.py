@@ -1,6 +1,8 @@
 """
 Tire models: pure numpy, vectorized, no ROS.
 
+Imports numpy and nothing of the package outside this room: every other room stands on it.
+
 >>> from tire_force_node.models import make_model, MODEL_NAMES
 >>> fx, fy, mz = make_model('dugoff', mu0=0.9).forces(-0.1, 0.02, 4000.0, speed=15.0)
 
