@@ -11,4 +11,6 @@ grid with a bound), ``metrics``, ``decimate`` (plot data of fixed size), ``compa
 (one bag's work), ``summary`` (its small tables, merged over bags), ``fleet`` (many bags
 in processes or on Dask, resumable), ``report`` and ``compare`` (the offline comparison),
 ``replay`` (the only module that needs rclpy).
+May import the models, ``messages``, ``common``, the paper's definitions and, for the
+replay and the pairing rule it must follow, the node's ``wheel_inputs``.
 """
