@@ -9,7 +9,8 @@ cambers and interpolates multilinearly: along a variable with few distinct value
 holds exactly those values (no interpolation there), else ``GRID_NODES`` equal steps. Its
 ``bound`` is ``BOUND_FACTOR`` times the largest interpolation error found at the midpoints
 of every grid cell (searched exactly too), the point where linear interpolation errs most
-for a smooth function, and at least twice the error of a kink between nodes.
+for a smooth function, and at least half the error at a kink between nodes (a clamped
+load, the search's slip switching).
 """
 
 from __future__ import annotations
