@@ -3,10 +3,10 @@ Benchmark ``tire_force_compare`` end to end, one bag and a fleet (not a test).
 
 (a) One bag, ``tire_force_make_bag BAG --scenario drive --rate 500 --duration 300
 --measured mf61 --noise 50`` (2,400,000 messages): the whole compare (every model against
-``measured``, report, CSV/JSON, plots), as a user runs it (a fresh ``tire_force_compare``
-process, timed from its start), against the baseline measured in the same run: a plain
-rosbags loop over the same bag (``Reader.messages()`` + ``deserialize_cdr`` on every
-message, also a fresh process). Goal: baseline / compare >= 3. Peak memory: the run's
+``measured``, report, CSV/JSON, plots; also with ``--split-wheels``), as a user runs it (a
+fresh ``tire_force_compare`` process, timed from its start), against the baseline measured
+in the same run: a plain rosbags loop over the same bag (``Reader.messages()`` +
+``deserialize_cdr`` on every message, also a fresh process). Goal: baseline / compare >= 3. Peak memory: the run's
 process tree (the tool and its worker processes) sampled every 20 ms, as the sum of RSS
 (pages shared between forked workers counted in each: an upper bound) and of PSS (shared
 pages split), against the bag's size on disk. Goal: <= 1.5.
@@ -178,17 +178,18 @@ def main() -> int:
     # (a) one bag
     baseline, tool = alternate([sys.executable, '-c', BASELINE, str(bags[0])],
                                compare_command(bags[:1], out, []), args.repeat)
-    single = [timed(compare_command(bags[:1], out, ['--workers', '1']))
-              for _ in range(args.repeat)]
+    split = [timed(compare_command(bags[:1], out, ['--split-wheels']))
+             for _ in range(args.repeat)]
     base_s, tool_s = median(baseline, 'seconds'), median(tool, 'seconds')
     print(f'(a) one bag, {sizes[0] / 1e6:.0f} MB on disk:')
     print(f'    rosbags deserialize loop {base_s:.2f} s; tire_force_compare {tool_s:.2f} s '
-          f'(--workers 1: {median(single, "seconds"):.2f} s)')
+          f'(--split-wheels: {median(split, "seconds"):.2f} s)')
     print(f'    speed: compare / rosbags loop = {base_s / tool_s:.2f}x '
-          f'(--workers 1: {base_s / median(single, "seconds"):.2f}x; goal >= 3)')
+          f'(--split-wheels: {base_s / median(split, "seconds"):.2f}x; goal >= 3)')
     print(f'    peak memory / bag size: RSS sum {median(tool, "rss") / sizes[0]:.2f}, '
-          f'PSS sum {median(tool, "pss") / sizes[0]:.2f} '
-          f'(--workers 1: {median(single, "rss") / sizes[0]:.2f}; goal <= 1.5)', flush=True)
+          f'PSS sum {median(tool, "pss") / sizes[0]:.2f} (--split-wheels: RSS sum '
+          f'{median(split, "rss") / sizes[0]:.2f}, PSS sum '
+          f'{median(split, "pss") / sizes[0]:.2f}; goal <= 1.5)', flush=True)
     # (b) a fleet
     one, two = alternate(compare_command(bags, out, ['--workers', '1']),
                          compare_command(bags, out, ['--workers', '2']), args.repeat)

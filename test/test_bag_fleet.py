@@ -49,11 +49,12 @@ def test_one_process_n_processes_and_parts_give_identical_tables(drive_bags, tmp
     # One bag in wheel parts (4 workers: 4 parts) against the bag in one piece.
     assert [len(parts) for parts in compare.plan_parts(
         [str(drive_bags[0])], compare.parse_args([str(drive_bags[0]), '--out', 'x',
-                                                  '--workers', '4']))] == [4]
+                                                  '--workers', '4', '--split-wheels']))
+    ] == [4]
     single = {}
     for workers in ('1', '4'):
         code, out = compare_run(tmp_path / f'single{workers}', drive_bags[:1],
-                                '--workers', workers)
+                                '--workers', workers, '--split-wheels')
         assert code == 0
         single[workers] = tables(out)
     assert single['1'] == single['4']

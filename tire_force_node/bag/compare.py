@@ -76,6 +76,9 @@ def parse_args(argv: Optional[Sequence[str]]) -> argparse.Namespace:
     parser.add_argument('--no-fast', action='store_true',
                         help='decode every message with the generic deserializer')
     fleet_options(parser, 'bags compared at once', 'the workers must see the bag paths')
+    parser.add_argument('--split-wheels', action='store_true',
+                        help='with fewer bags than --workers, compare the wheels of a long '
+                        'bag in separate processes (faster on idle cores, ~1.6x the memory)')
     parser.add_argument('--fresh', action='store_true',
                         help="ignore a previous run's finished bags in OUT.partial/")
     return parser.parse_args(argv)
@@ -164,13 +167,15 @@ class CompareTask:
 
 def plan_parts(paths: Sequence[str], args: argparse.Namespace) -> List[List[Part]]:
     """
-    Return the work per bag: one part, or, with fewer bags than --workers, parts of wheels.
+    Return the work per bag: one part, or with ``--split-wheels`` parts of wheels.
 
-    So one long bag (``SPLIT_MESSAGES`` or more) still uses every core of this machine;
-    the parts' tables merge into exactly the bag's own (``summary.merge_parts``).
+    Split when there are fewer bags than --workers, so one long bag (``SPLIT_MESSAGES`` or
+    more) still uses every core of this machine; the parts' tables merge into exactly the
+    bag's own (``summary.merge_parts``). Each part's process holds its own interpreter and
+    part of the bag: more memory in all than one process.
     """
     per_bag = args.workers // len(paths)
-    if args.scheduler is not None or per_bag < 2:
+    if args.scheduler is not None or per_bag < 2 or not args.split_wheels:
         return [[(path, None)] for path in paths]
     plan: List[List[Part]] = []
     for path in paths:
