@@ -7,9 +7,9 @@ Benchmark ``tire_force_compare`` end to end, one bag and a fleet (not a test).
 fresh ``tire_force_compare`` process, timed from its start), against the baseline measured
 in the same run: a plain rosbags loop over the same bag (``Reader.messages()`` +
 ``deserialize_cdr`` on every message, also a fresh process). Goal: baseline / compare >= 3.
-Peak memory: the run's process tree (the tool and its worker processes) sampled every 20 ms, as the sum of RSS
-(pages shared between forked workers counted in each: an upper bound) and of PSS (shared
-pages split), against the bag's size on disk. Goal: <= 1.5.
+Peak memory: the run's process tree (the tool and its worker processes) sampled every
+20 ms, as the sum of RSS (pages shared between forked workers counted in each: an upper
+bound) and of PSS (shared pages split), against the bag's size on disk. Goal: <= 1.5.
 
 (b) ``--bags`` such bags (seeds 1..N, default 8) on ``--workers 1`` and ``--workers 2``:
 the speed-up (goal >= 1.7 on 2 cores), and the same bags on a Dask cluster started here
