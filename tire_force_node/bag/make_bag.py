@@ -6,17 +6,22 @@ For each wheel W: ``W/slip`` (Vector3Stamped), ``W/load`` (WrenchStamped), optio
 (WrenchStamped: that model's forces plus Gaussian noise on Fx and Fy, the ground truth of a
 comparison). Every message of one instant has the same header stamp and log time, and the
 frame id of its wheel.
+
+``--scenario vehicle`` instead simulates a car (``vehicle_sim``) and writes what a real
+stack records, ``/joint_states``, ``/imu`` and ``/odom``, with the truth per wheel
+(``vehicle_bag``).
 """
 
 from __future__ import annotations
 
 import argparse
+import math
 from pathlib import Path
 import sys
 from typing import Optional, Sequence
 
 import numpy as np
-from tire_force_node.bag import scenarios, topics
+from tire_force_node.bag import scenarios, topics, vehicle_bag, vehicle_sim
 from tire_force_node.bag.errors import fail, interrupted, sigterm_as_interrupt, ToolError
 from tire_force_node.bag.options import finite, integer, namespace, ToolParser, wheel_list
 from tire_force_node.bag.progress import progress
@@ -24,9 +29,15 @@ from tire_force_node.bag.samples import WheelSamples
 from tire_force_node.bag.store import (atomic_directory, BagWriter, check_output_dir,
                                        MESSAGES, serialize, STORAGES)
 from tire_force_node.messages import conversion
+from tire_force_node.messages.conversion import NS_PER_S
 from tire_force_node.models import make_model, MODEL_NAMES
 
 TOOL = 'tire_force_make_bag'
+VEHICLE = 'vehicle'
+VEHICLE_DURATION = 25.0
+#: The vehicle scenario records at the IMU's 200 Hz, integrated in 1 ms steps.
+VEHICLE_RATE = 200.0
+VEHICLE_SUBSTEPS = 5
 
 
 def measured_forces(series: WheelSamples, model_name: str, noise: float,
@@ -88,15 +99,20 @@ def parse_args(argv: Optional[Sequence[str]]) -> argparse.Namespace:
     parser = ToolParser(prog=TOOL, description=__doc__.strip().split('\n')[0].split(': ', 1)[1])
     parser.add_argument('out', type=Path, help='bag directory to write (must not exist, '
                         'unless --overwrite)')
-    parser.add_argument('--scenario', choices=sorted(scenarios.SCENARIOS), default='drive',
+    parser.add_argument('--scenario', choices=sorted(scenarios.SCENARIOS) + [VEHICLE],
+                        default='drive',
                         help="paper: the paper's sweeps at 4000/6000/8000 N; drive: "
-                        'braking in a turn with load transfer (default)')
+                        'braking in a turn with load transfer (default); vehicle: a '
+                        'simulated car (accelerate, brake in a turn, slalom) recorded as '
+                        '/joint_states, /imu, /odom with the true slip, load and force '
+                        'per wheel')
     parser.add_argument('--storage', choices=sorted(STORAGES), default='sqlite3',
                         help='rosbag2 storage (default sqlite3)')
-    parser.add_argument('--rate', type=finite(0.0, 'Hz', strict=True), default=100.0,
-                        help='samples per second on every topic, Hz (default 100)')
+    parser.add_argument('--rate', type=finite(0.0, 'Hz', strict=True), default=None,
+                        help='samples per second on every topic, Hz (default 100; not for '
+                        'vehicle: 100/200/50 Hz joint_states/imu/odom)')
     parser.add_argument('--duration', type=finite(0.0, 's', strict=True), default=None,
-                        help='length of the bag, s (default: paper 30, drive 20)')
+                        help='length of the bag, s (default: paper 30, drive 20, vehicle 25)')
     parser.add_argument('--seed', type=integer(0), default=0,
                         help='seed of the noise, >= 0 (default 0)')
     parser.add_argument('--wheels', type=wheel_list, default=','.join(topics.DEFAULT_WHEELS),
@@ -110,9 +126,13 @@ def parse_args(argv: Optional[Sequence[str]]) -> argparse.Namespace:
     parser.add_argument('--measured', metavar='MODEL', choices=MODEL_NAMES,
                         help='add W/measured_force made by MODEL (one of '
                         f'{", ".join(MODEL_NAMES)})')
-    parser.add_argument('--noise', type=finite(0.0, 'N'), default=0.0,
-                        help='standard deviation of the noise on measured Fx and Fy, N '
-                        '(default 0)')
+    parser.add_argument('--noise', type=finite(0.0, ''), default=None,
+                        help='paper, drive: standard deviation of the noise on measured Fx '
+                        'and Fy, N (default 0); vehicle: scale of its sensor noise, 1 = the '
+                        'default levels, 0 = noise-free (default 1)')
+    parser.add_argument('--tir-file', default=vehicle_sim.TRUE_TIR_FILE, metavar='FILE',
+                        help="vehicle: the simulated car's tyre, a shipped .tir name or a "
+                        "path (default %(default)s, not the compared mf61's)")
     parser.add_argument('--overwrite', action='store_true',
                         help='replace OUT if it is an existing bag')
     return parser.parse_args(argv)
@@ -120,19 +140,57 @@ def parse_args(argv: Optional[Sequence[str]]) -> argparse.Namespace:
 
 def run(args: argparse.Namespace) -> int:
     """Make the bag described by ``args``; return the number of messages written."""
+    if args.scenario == VEHICLE:
+        return run_vehicle(args)
     duration = scenarios.DEFAULT_DURATION[args.scenario] if args.duration is None \
         else args.duration
-    if args.noise > 0 and not args.measured:
+    noise = args.noise or 0.0
+    if noise > 0 and not args.measured:
         raise ToolError('--noise applies to the measured topic: give --measured MODEL')
+    if args.tir_file != vehicle_sim.TRUE_TIR_FILE:
+        raise ToolError("--tir-file is the vehicle scenario's tyre; for "
+                        f'{args.scenario} use --measured')
     try:
-        series = scenarios.SCENARIOS[args.scenario](args.wheels, args.rate, duration,
-                                                    args.seed)
+        series = scenarios.SCENARIOS[args.scenario](args.wheels, args.rate or 100.0,
+                                                    duration, args.seed)
     except ValueError as error:
         raise ToolError(f'--scenario {args.scenario}: {error}') from None
     check_output_dir(args.out, args.overwrite, 'metadata.yaml', 'a bag')
     with atomic_directory(args.out) as staging:
         count = write_bag(staging, series, args.storage, args.namespace,
-                          not args.no_velocity, args.measured, args.noise, args.seed)
+                          not args.no_velocity, args.measured, noise, args.seed)
+    return count
+
+
+def run_vehicle(args: argparse.Namespace) -> int:
+    """Simulate the vehicle scenario's drive and write it; return the message count."""
+    for given, option in ((args.measured, '--measured'), (args.rate, '--rate'),
+                          (args.no_velocity, '--no-velocity')):
+        if given:
+            raise ToolError(f'{option} does not apply to --scenario vehicle (its measured '
+                            "forces are its own tyre's, --tir-file; its rates are fixed)")
+    if len(args.wheels) != 4:
+        raise ToolError(f'--scenario vehicle has 4 wheels (front left, front right, rear '
+                        f'left, rear right), got {len(args.wheels)}: {", ".join(args.wheels)}')
+    duration = VEHICLE_DURATION if args.duration is None else args.duration
+    # Whole odometry periods, so the last sample has every topic (nothing to extrapolate).
+    every = vehicle_bag.EVERY['odom']
+    samples = every * int(math.floor(duration * VEHICLE_RATE / every + 1e-9)) + 1
+    if samples < 2 * every + 1:
+        raise ToolError(f'--duration {duration:g} s is too short for --scenario vehicle: '
+                        f'need at least {2 * every / VEHICLE_RATE:g} s')
+    check_output_dir(args.out, args.overwrite, 'metadata.yaml', 'a bag')
+    try:
+        car = vehicle_sim.Car(tir_file=args.tir_file)
+        drive = vehicle_sim.simulate(car, vehicle_sim.Manoeuvre(car), samples,
+                                     step=1.0 / VEHICLE_RATE / VEHICLE_SUBSTEPS,
+                                     record_every=VEHICLE_SUBSTEPS)
+    except ValueError as error:  # a bad --tir-file
+        raise ToolError(f'--tir-file: {error}') from None
+    with atomic_directory(args.out) as staging:
+        count = vehicle_bag.write_vehicle_bag(
+            staging, drive, args.storage, scenarios.START_S * NS_PER_S, args.namespace,
+            args.wheels, 1.0 if args.noise is None else args.noise, args.seed)
     return count
 
 

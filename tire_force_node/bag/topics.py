@@ -3,8 +3,10 @@ Topic names and message types of the node's interface, as they appear in a bag.
 
 For each wheel ``W`` under the namespace ``NS`` (``''`` for the root):
 ``/NS/W/slip`` (Vector3Stamped), ``/NS/W/load`` (WrenchStamped), optional
-``/NS/W/velocity`` (TwistStamped), the node's output ``/NS/W/force`` (WrenchStamped) and the
-synthetic ground truth ``/NS/W/measured_force`` (WrenchStamped).
+``/NS/W/velocity`` (TwistStamped), the node's output ``/NS/W/force`` (WrenchStamped), the
+synthetic ground truth ``/NS/W/measured_force`` (WrenchStamped) and, in a simulated drive,
+the true inputs ``/NS/W/true_slip`` (Vector3Stamped) and ``/NS/W/true_load``
+(WrenchStamped).
 """
 
 from __future__ import annotations
@@ -26,6 +28,8 @@ TOPIC_TYPES: Mapping[str, str] = {
     'velocity': TWIST_STAMPED,
     'force': WRENCH_STAMPED,
     'measured_force': WRENCH_STAMPED,
+    'true_slip': VECTOR3_STAMPED,
+    'true_load': WRENCH_STAMPED,
 }
 INPUTS = ('slip', 'load', 'velocity')
 
