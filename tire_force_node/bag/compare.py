@@ -20,7 +20,8 @@ from typing import Dict, List, Optional, Sequence, Tuple
 from tire_force_node.bag import comparison as comparing
 from tire_force_node.bag.errors import (BagError, fail, interrupted, sigterm_as_interrupt,
                                         ToolError, warn)
-from tire_force_node.bag.options import finite, namespace, ToolParser, wheel_list
+from tire_force_node.bag.options import (add_window_options, finite, namespace, ToolParser,
+                                         wheel_list, window_of)
 from tire_force_node.bag.report import write_report
 from tire_force_node.bag.store import atomic_directory, check_output_dir
 from tire_force_node.common.param_file import model_from_params_file, ParamsFileError
@@ -65,6 +66,7 @@ def parse_args(argv: Optional[Sequence[str]]) -> argparse.Namespace:
                         "replayed bag records the node's own, used instead as for --speed")
     parser.add_argument('--no-fast', action='store_true',
                         help='decode every message with the generic deserializer')
+    add_window_options(parser)
     return parser.parse_args(argv)
 
 
@@ -110,15 +112,17 @@ def choose_models(args: argparse.Namespace) -> Tuple[Dict[str, TireModel], Optio
 
 def run(args: argparse.Namespace) -> Tuple[comparing.Comparison, List[Path]]:
     """Run the comparison described by ``args``; return it and the files written."""
+    window = window_of(args)
     models, reference_model = choose_models(args)
     out = args.out
     if out.exists() and out.is_dir() and not any(out.iterdir()):
         out.rmdir()  # an empty folder: nothing to keep
     check_output_dir(out, True, 'report.md', 'a comparison report')
     bags = [comparing.load_bag(path, args.reference, args.namespace, args.wheels, args.speed,
-                               args.load_timeout, not args.no_fast, args.velocity_timeout)
+                               args.load_timeout, not args.no_fast, args.velocity_timeout,
+                               window)
             for path in args.bags]
-    result = comparing.evaluate(bags, models, args.reference, reference_model)
+    result = comparing.evaluate(bags, models, args.reference, reference_model, window)
     for note in result.notes:
         warn(TOOL, note)
     curves = dict(models)

@@ -12,20 +12,21 @@ against the offline evaluation of the model that was active at each stamp.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 import json
 import math
 from pathlib import Path
 from typing import Any, Dict, List, Mapping, Optional, Sequence, Tuple
 
 import numpy as np
-from tire_force_node.bag import topics
+from tire_force_node.bag import topics, truth
 from tire_force_node.bag.decode import KINDS, read_topics, TOPIC_KINDS, TopicData
 from tire_force_node.bag.errors import BagError
 from tire_force_node.bag.metrics import (component, COMPONENTS, error_stats,
                                          linear_region)
 from tire_force_node.bag.samples import match_stamps, pair_inputs, WheelSamples
 from tire_force_node.bag.store import BagReader, deserialize, reading
+from tire_force_node.messages.conversion import NS_PER_S
 from tire_force_node.models import ForceResult, make_model, MODEL_NAMES, TireModel
 
 MEASURED = 'measured'
@@ -37,6 +38,8 @@ DEFAULT_LOAD_TIMEOUT = 0.1
 DEFAULT_VELOCITY_TIMEOUT = 0.5
 #: Columns of a force topic, in conversion.wrench_from_msg order.
 FORCE_COLUMNS = ('fx', 'fy', 'fz', 'mz')
+#: A time window (from, until) in s from a bag's first sample; until None: to the end.
+Window = Tuple[float, Optional[float]]
 
 
 @dataclass(frozen=True)
@@ -70,6 +73,8 @@ class BagInputs:
     topics: Dict[str, TopicData] = field(default_factory=dict)
     #: Lines for the reader about this bag (e.g. an option the bag's record overrides).
     notes: List[str] = field(default_factory=list)
+    #: Per wheel: the simulated truth (W/true_slip, W/true_load), when the bag has it.
+    truth: Dict[str, Tuple[TopicData, TopicData]] = field(default_factory=dict)
 
 
 def parse_model_records(path: Path, messages: Sequence[bytes]) -> List[ModelRecord]:
@@ -116,7 +121,8 @@ def _node_setting(path: Path, name: str, given: Optional[float], recorded: Optio
 def load_bag(path: Path, reference: str, namespace: str = '',
              wheels: Optional[Sequence[str]] = None, speed: Optional[float] = None,
              load_timeout: Optional[float] = None, fast: bool = True,
-             velocity_timeout: Optional[float] = None) -> BagInputs:
+             velocity_timeout: Optional[float] = None,
+             window: Optional[Window] = None) -> BagInputs:
     """
     Read one bag for the comparison; raise ``BagError`` naming the file and topic.
 
@@ -125,7 +131,8 @@ def load_bag(path: Path, reference: str, namespace: str = '',
     (made by the replay) gives the node's own values, which take precedence: the pairing
     must follow what the node did; a note in ``notes`` says when a given value is not
     used. A record older than the node's ``velocity_timeout`` has none: it is paired as a
-    bag without a record.
+    bag without a record. ``window`` keeps only the samples stamped in [from, until) s
+    after the bag's first sample (paired before the cut, so a sample's load may precede it).
     """
     with BagReader(path) as bag:
         found = topics.wheels_in(list(bag.topics), namespace)
@@ -137,7 +144,8 @@ def load_bag(path: Path, reference: str, namespace: str = '',
             kinds.append('force')
         bag.require(topics.expected_topics(namespace, chosen, kinds),
                     'the expected topics')
-        optional = [kind for kind in ('velocity', 'force') if kind not in kinds]
+        optional = [kind for kind in ('velocity', 'force') + truth.TRUTH_KINDS
+                    if kind not in kinds]
         wanted = {topic: KINDS[TOPIC_KINDS[kind]]
                   for kind in kinds + optional for wheel in chosen
                   for topic in [topics.wheel_topic(namespace, wheel, kind)]
@@ -169,10 +177,39 @@ def load_bag(path: Path, reference: str, namespace: str = '',
                                        topic(source))
         if topic('force') is not None:
             inputs.recorded[wheel] = topic('force')
+        if topic('true_slip') is not None and topic('true_load') is not None:
+            inputs.truth[wheel] = (topic('true_slip'), topic('true_load'))
     if not any(len(samples) for samples in inputs.samples.values()):
         raise BagError(path, 'no usable samples: every slip message was excluded or has no '
                        f'load within load_timeout {load_timeout:g} s')
+    if window is not None:
+        _keep_window(inputs, window)
     return inputs
+
+
+def _keep_window(inputs: BagInputs, window: Window) -> None:
+    """Keep the samples (and node outputs) of ``inputs`` stamped inside ``window``."""
+    first = min(int(s.stamp[0]) for s in inputs.samples.values() if len(s))
+    low = first + int(round(window[0] * NS_PER_S))
+    high = None if window[1] is None else first + int(round(window[1] * NS_PER_S))
+
+    def inside(stamp: np.ndarray) -> np.ndarray:
+        return (stamp >= low) & (stamp < high) if high is not None else stamp >= low
+    for wheel, samples in inputs.samples.items():
+        keep = inside(samples.stamp)
+        inputs.samples[wheel] = samples.select(keep)
+        if wheel in inputs.reference:
+            index, data = inputs.reference[wheel]
+            inputs.reference[wheel] = (index[keep], data)
+        if wheel in inputs.recorded:
+            data = inputs.recorded[wheel]
+            mask = inside(data.stamp)
+            inputs.recorded[wheel] = replace(data, stamp=data.stamp[mask], values={
+                name: column[mask] for name, column in data.values.items()})
+    if not any(len(samples) for samples in inputs.samples.values()):
+        until = 'the end' if window[1] is None else f'{window[1]:g} s'
+        raise BagError(inputs.path, f'no samples from {window[0]:g} s to {until} after its '
+                       'first sample')
 
 
 @dataclass
@@ -203,6 +240,9 @@ class Comparison:
     recorded_checks: List[Dict[str, Any]]
     notes: List[str]
     records: Dict[str, List[ModelRecord]]
+    #: The estimated inputs against the simulated truth (``truth.wheel_errors`` rows).
+    input_errors: List[Dict[str, Any]] = field(default_factory=list)
+    window: Optional[Window] = None
 
 
 def _stack(wheel: str, parts: Sequence[WheelSamples]) -> WheelSamples:
@@ -235,8 +275,13 @@ def _reference_forces(bags: Sequence[BagInputs], wheel: str, reference: str,
 
 
 def evaluate(bags: Sequence[BagInputs], models: Mapping[str, TireModel],
-             reference: str, reference_model: Optional[TireModel] = None) -> Comparison:
-    """Evaluate ``models`` ({label: model}) on all bags' samples against ``reference``."""
+             reference: str, reference_model: Optional[TireModel] = None,
+             window: Optional[Window] = None) -> Comparison:
+    """
+    Evaluate ``models`` ({label: model}) on all bags' samples against ``reference``.
+
+    ``window``: the time window the bags were loaded with (for the report).
+    """
     wheels: List[str] = []
     for bag in bags:
         wheels.extend(w for w in bag.wheels if w not in wheels)
@@ -255,6 +300,10 @@ def evaluate(bags: Sequence[BagInputs], models: Mapping[str, TireModel],
         comparison.series[wheel] = WheelSeries(wheel, bag_index, samples, forces, ref,
                                                has_ref, linear, _node_outputs_of(bags, wheel))
     comparison.rows = _rows(comparison)
+    comparison.window = window
+    comparison.input_errors = [
+        truth.wheel_errors(bag.path, wheel, bag.samples[wheel], *bag.truth[wheel])
+        for bag in bags for wheel in bag.wheels if wheel in bag.truth]
     comparison.recorded_checks = [check for bag in bags for check in recorded_check(bag)]
     comparison.notes = _notes(bags, comparison)
     return comparison

@@ -66,7 +66,8 @@ KINDS: Mapping[str, Kind] = {
 }
 #: The kind that reads each per-wheel topic.
 TOPIC_KINDS: Mapping[str, str] = {'slip': 'slip', 'load': 'load', 'velocity': 'velocity',
-                                  'force': 'force', 'measured_force': 'force'}
+                                  'force': 'force', 'measured_force': 'force',
+                                  'true_slip': 'slip', 'true_load': 'load'}
 
 
 @dataclass

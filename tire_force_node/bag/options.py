@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import argparse
 import math
-from typing import Callable, List, NoReturn
+from typing import Callable, List, NoReturn, Optional, Tuple
 
 from tire_force_node.bag import topics
 
@@ -90,3 +90,20 @@ def wheel_list(text: str) -> List[str]:
     if not wheels or len(set(wheels)) != len(wheels):
         raise argparse.ArgumentTypeError(f'need distinct wheel names, got {text!r}')
     return wheels
+
+
+def add_window_options(parser: argparse.ArgumentParser) -> None:
+    """Add ``--from`` and ``--until`` (s from a bag's first sample) to ``parser``."""
+    parser.add_argument('--from', dest='start', type=finite(0.0, 's'), default=0.0,
+                        metavar='SECONDS', help='only samples stamped at least this many s '
+                        "after the bag's first sample (default 0)")
+    parser.add_argument('--until', type=finite(0.0, 's', strict=True), default=None,
+                        metavar='SECONDS', help='only samples stamped less than this many s '
+                        "after the bag's first sample (default: to the end)")
+
+
+def window_of(args: argparse.Namespace) -> Optional[Tuple[float, Optional[float]]]:
+    """Return (from, until) of ``--from``/``--until``, None for all; raise ``ValueError``."""
+    if args.until is not None and args.until <= args.start:
+        raise ValueError(f'--until {args.until:g} s must be after --from {args.start:g} s')
+    return None if args.start == 0.0 and args.until is None else (args.start, args.until)

@@ -19,6 +19,7 @@ from typing import Any, Dict, List, Sequence
 import numpy as np
 from tire_force_node.bag.comparison import Comparison, WheelSeries
 from tire_force_node.bag.metrics import component, COMPONENTS
+from tire_force_node.bag.truth import truth_section
 from tire_force_node.common.atomic_write import write_text
 from tire_force_node.common.plotting import plt, save_figure
 from tire_force_node.messages.conversion import NS_PER_S
@@ -88,7 +89,7 @@ def report_markdown(comparison: Comparison, figures: Sequence[str]) -> str:
         '# Tire model comparison\n',
         f'Bags: {", ".join(str(b) for b in comparison.bags)}  ',
         f'Reference: **{comparison.reference}**; models: {", ".join(comparison.labels)}  ',
-        f'Samples compared per wheel: {counts}\n',
+        f'Samples compared per wheel: {counts}{_window_text(comparison)}\n',
         'Errors are model minus reference. *err at peak*: at the sample where the '
         "reference's magnitude is largest. *linear region*: share of samples where the "
         "model's |Fx| and |Fy| are at most 50 % of its own pure-slip peaks at that "
@@ -97,6 +98,7 @@ def report_markdown(comparison: Comparison, figures: Sequence[str]) -> str:
     ]
     for wheel in comparison.wheels:
         parts += [f'## {wheel}\n', summary_table(comparison, wheel)]
+    parts += truth_section(comparison.input_errors)
     if comparison.recorded_checks:
         parts += ['## Node outputs against the offline evaluation\n',
                   'Each recorded `W/force` against the library evaluation of the model that '
@@ -116,6 +118,15 @@ def report_markdown(comparison: Comparison, figures: Sequence[str]) -> str:
     parts.append('## Figures\n')
     parts += [f'![{name}]({name})\n' for name in figures]
     return '\n'.join(parts)
+
+
+def _window_text(comparison: Comparison) -> str:
+    """Return ``', stamped from A s to B s of each bag'`` for a time window, else ``''``."""
+    if comparison.window is None:
+        return ''
+    start, until = comparison.window
+    end = 'its end' if until is None else f'{until:g} s'
+    return f", stamped from {start:g} s to {end} after each bag's first sample"
 
 
 def metrics_csv(comparison: Comparison) -> str:
@@ -149,7 +160,8 @@ def metrics_json(comparison: Comparison) -> str:
         'model_records': {bag: [{'from_stamp_ns': r.from_stamp_ns, 'model': r.model}
                                 for r in records]
                           for bag, records in comparison.records.items()},
-        'notes': comparison.notes,
+        'notes': comparison.notes, 'window': comparison.window,
+        'input_errors': comparison.input_errors,
     }
     return json.dumps(_clean(document), indent=2, allow_nan=False) + '\n'
 

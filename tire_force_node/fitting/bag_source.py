@@ -15,14 +15,15 @@ from pathlib import Path
 from typing import Dict, List, Optional, Sequence
 
 import numpy as np
-from tire_force_node.bag.comparison import load_bag, MEASURED
+from tire_force_node.bag.comparison import load_bag, MEASURED, Window
 from tire_force_node.fitting.data import FitData, FitDataError, INPUTS, make_fit_data
 
 
 def read_bags(paths: Sequence[str], namespace: str = '',
               wheels: Optional[Sequence[str]] = None, speed: Optional[float] = None,
               load_timeout: Optional[float] = None,
-              velocity_timeout: Optional[float] = None) -> FitData:
+              velocity_timeout: Optional[float] = None,
+              window: Optional[Window] = None) -> FitData:
     """
     Return the samples and measured forces of ``wheels`` (default: all found) in the bags.
 
@@ -30,15 +31,17 @@ def read_bags(paths: Sequence[str], namespace: str = '',
     ``velocity_timeout`` (s) older than the slip, and ``load_timeout`` (s) makes a slip
     without a fresh load stale, as the node's parameters of those names (None: the node's
     defaults; a bag made by the replay records the node's own, which are used instead, as
-    in ``tire_force_compare``). Raises ``tire_force_node.bag.errors.BagError`` naming the
-    file and topic, or ``FitDataError``.
+    in ``tire_force_compare``). ``window`` (from, until) keeps the samples stamped in
+    [from, until) s after each bag's first sample, as ``tire_force_compare --from --until``.
+    Raises ``tire_force_node.bag.errors.BagError`` naming the file and topic, or
+    ``FitDataError``.
     """
     columns: Dict[str, List[np.ndarray]] = {name: [] for name in INPUTS + ('fx', 'fy')}
     stale = unmatched = 0
     used_wheels: List[str] = []
     for path in paths:
         bag = load_bag(Path(path), MEASURED, namespace, wheels, speed, load_timeout,
-                       velocity_timeout=velocity_timeout)
+                       velocity_timeout=velocity_timeout, window=window)
         for wheel in bag.wheels:
             samples = bag.samples[wheel]
             index, measured = bag.reference[wheel]
@@ -56,8 +59,10 @@ def read_bags(paths: Sequence[str], namespace: str = '',
     if not any(part.size for part in columns['normal_load']):
         raise FitDataError(f'{", ".join(map(str, paths))}: no slip message with a fresh load '
                            f'in wheels {", ".join(used_wheels)}')
+    span = '' if window is None else ', {:g} s to {}'.format(
+        window[0], 'the end' if window[1] is None else f'{window[1]:g} s')
     source = (f'bag {", ".join(map(str, paths))} (wheels {", ".join(used_wheels)}, '
-              'measured W/measured_force)')
+              f'measured W/measured_force{span})')
     data = make_fit_data(source, {name: np.concatenate(parts)
                                   for name, parts in columns.items()})
     notes = list(data.notes)

@@ -24,7 +24,7 @@ from typing import Any, Callable, Dict, List, Optional, Sequence, Tuple
 from tire_force_node import paper
 from tire_force_node.bag import comparison as comparing
 from tire_force_node.bag.errors import BagError
-from tire_force_node.bag.options import finite
+from tire_force_node.bag.options import add_window_options, finite, window_of
 from tire_force_node.common.atomic_write import write_text
 from tire_force_node.common.param_file import (DEFAULT_NODE_NAME, model_from_params_file,
                                                write_params_file)
@@ -107,6 +107,7 @@ def build_parser() -> argparse.ArgumentParser:
                         'gives it the --speed instead, as the node parameter '
                         f'velocity_timeout (default: {comparing.DEFAULT_VELOCITY_TIMEOUT:g}); '
                         "a replayed bag records the node's own, used instead")
+    add_window_options(source)
     params = parser.add_argument_group('parameters')
     params.add_argument('--start', metavar='FILE',
                         help='start values from a params YAML file of the same model '
@@ -154,9 +155,12 @@ def load_data(args: argparse.Namespace) -> FitData:
     """Return the samples the arguments name."""
     if args.csv:
         return read_csv(args.csv)
+    window = window_of(args)
     if args.bag:
         return read_bags(args.bag, args.namespace, args.wheels, args.speed,
-                         args.load_timeout, args.velocity_timeout)
+                         args.load_timeout, args.velocity_timeout, window)
+    if window is not None:
+        raise FitError('--from and --until cut bags (--bag) in time')
     label, model = reference_model(args.reference)
     if args.reference_set:
         model = with_settings(model, args.reference_set, '--reference-set')
