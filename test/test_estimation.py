@@ -1,0 +1,345 @@
+"""The estimation library against hand-worked cases: kinematics, loads, alignment, params."""
+
+import math
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+from tire_force_node.common.param_file import ParamsFileError
+from tire_force_node.estimation import build_config, estimate, Inputs
+from tire_force_node.estimation.alignment import (align, EXACT, HELD, INTERPOLATED,
+                                                  LiveAligner, SampleBuffer, sorted_stream,
+                                                  STALE)
+from tire_force_node.estimation.joints import JointReader
+from tire_force_node.estimation.kinematics import fade
+from tire_force_node.estimation.params_file import config_from_params_file
+
+G = 9.81
+# The demo car: m 1600 kg, L 2.7 m, a 1.2 m (b 1.5 m), h 0.55 m, tracks 1.6 m, R 0.3 m.
+STATIC_FRONT = 1600 * G * 1.5 / 2.7 / 2  # 4360 N per front wheel
+STATIC_REAR = 1600 * G * 1.2 / 2.7 / 2  # 3488 N per rear wheel
+MS = 1_000_000
+
+
+@pytest.fixture
+def car():
+    return build_config({})
+
+
+def one(vx=0.0, vy=0.0, yaw_rate=0.0, omega=(0.0,) * 4, steering=(0.0,) * 4,
+        force=(0.0, 0.0, G)):
+    """Return Inputs of one instant."""
+    return Inputs(joint_velocity=np.array([omega], float), steering=np.array([steering], float),
+                  vx=np.array([vx]), vy=np.array([vy]), yaw_rate=np.array([yaw_rate]),
+                  specific_force=np.array([force], float))
+
+
+# Kinematics and loads -----------------------------------------------------------------
+
+def test_straight_line_slip_from_omega_r(car):
+    kappa = np.array([0.05, 0.05, -0.02, 0.0])
+    omega = 20.0 * (1.0 + kappa) / 0.3
+    out = estimate(car, one(vx=20.0, omega=omega))
+    np.testing.assert_allclose(out.slip_ratio[0], kappa, atol=1e-12)
+    np.testing.assert_array_equal(out.slip_angle[0], 0.0)
+    np.testing.assert_array_equal(out.speed[0], 20.0)
+    np.testing.assert_allclose(out.normal_load[0],
+                               [STATIC_FRONT, STATIC_FRONT, STATIC_REAR, STATIC_REAR], rtol=1e-12)
+    assert out.normal_load.sum() == pytest.approx(1600 * G)
+    assert not out.airborne.any()
+
+
+def test_steady_left_turn(car):
+    # 15 m/s on a 50 m radius to the left: yaw rate 0.3 rad/s, lateral specific force
+    # 4.5 m/s^2 towards +y. Wheel centres (x, y): FL (1.2, 0.8) moves at (14.76, 0.36) m/s,
+    # FR (1.2, -0.8) at (15.24, 0.36), RL (-1.5, 0.8) at (14.76, -0.45), RR at (15.24, -0.45).
+    steering = (math.atan2(0.36, 14.76), math.atan2(0.36, 15.24), 0.0, 0.0)
+    plane = np.array([math.hypot(14.76, 0.36), math.hypot(15.24, 0.36), 14.76, 15.24])
+    out = estimate(car, one(vx=15.0, yaw_rate=0.3, omega=plane / 0.3, steering=steering,
+                            force=(0.0, 4.5, G)))
+    np.testing.assert_allclose(out.speed[0], plane, rtol=1e-12)
+    assert out.speed[0, 0] < out.speed[0, 1] and out.speed[0, 2] < out.speed[0, 3]  # inner
+    np.testing.assert_allclose(out.slip_ratio[0], 0.0, atol=1e-12)  # free rolling
+    # Steered along their path the fronts have no slip angle; the rears drift outwards
+    # (to the right of their plane): alpha < 0, which gives Fy > 0, towards the centre.
+    np.testing.assert_allclose(out.slip_angle[0], [0.0, 0.0, math.atan2(-0.45, 14.76),
+                                                   math.atan2(-0.45, 15.24)], atol=1e-12)
+    # Roll moment m f_y h = 3960 N*m: front 4/9 of it over 1.6 m = 1100 N, rear 1375 N.
+    np.testing.assert_allclose(out.normal_load[0], [
+        STATIC_FRONT - 1100.0, STATIC_FRONT + 1100.0, STATIC_REAR - 1375.0,
+        STATIC_REAR + 1375.0], rtol=1e-12)
+    assert out.normal_load.sum() == pytest.approx(1600 * G, rel=1e-12)
+
+
+def test_braking_moves_load_forwards_and_a_slope_is_gravity_too(car):
+    # Braking at 5 m/s^2: f_x = -5, transfer m f_x h / L = 1629.6 N to the front axle.
+    out = estimate(car, one(vx=10.0, force=(-5.0, 0.0, G)))
+    transfer = 1600 * 5.0 * 0.55 / 2.7
+    np.testing.assert_allclose(out.normal_load[0], [STATIC_FRONT + transfer / 2] * 2
+                               + [STATIC_REAR - transfer / 2] * 2, rtol=1e-12)
+    # Parked nose-up on a 10 % slope the accelerometer reads g (sin, 0, cos): more rear load.
+    theta = math.atan(0.1)
+    out = estimate(car, one(force=(G * math.sin(theta), 0.0, G * math.cos(theta))))
+    sin, cos = math.sin(theta), math.cos(theta)
+    np.testing.assert_allclose(out.normal_load[0, [0, 2]], [
+        1600 * G * (cos * 1.5 - sin * 0.55) / 2.7 / 2,
+        1600 * G * (cos * 1.2 + sin * 0.55) / 2.7 / 2], rtol=1e-12)
+    assert out.normal_load[0, 2] > STATIC_REAR * cos and out.normal_load[0, 0] < \
+        STATIC_FRONT * cos
+    assert out.normal_load.sum() == pytest.approx(1600 * G * math.cos(theta))
+
+
+def test_reverse_uses_the_speed_magnitude(car):
+    free = estimate(car, one(vx=-5.0, omega=(-5.0 / 0.3,) * 4))
+    np.testing.assert_allclose(free.slip_ratio, 0.0, atol=1e-12)
+    np.testing.assert_array_equal(free.speed, -5.0)
+    # Spinning backwards faster than the car moves: the tire pushes backwards (-Fx).
+    driven = estimate(car, one(vx=-5.0, vy=0.5, omega=(-5.5 / 0.3,) * 4))
+    np.testing.assert_allclose(driven.slip_ratio, -0.1, rtol=1e-12)
+    # Sliding to the left while reversing is still alpha > 0 (Fy to the right).
+    np.testing.assert_allclose(driven.slip_angle, math.atan2(0.5, 5.0), rtol=1e-12)
+    locked = estimate(car, one(vx=-5.0))
+    np.testing.assert_array_equal(locked.slip_ratio, 1.0)  # the force points forwards
+
+
+def test_standstill_brings_slips_to_zero_smoothly(car):
+    still = estimate(car, one(omega=(3.0,) * 4, steering=(0.3, 0.3, 0, 0)))
+    np.testing.assert_array_equal(still.slip_ratio, 0.0)
+    np.testing.assert_array_equal(still.slip_angle, 0.0)
+    assert np.isfinite(still.normal_load).all()
+    # At half of min_speed (1 m/s) the smoothstep is 0.5; the denominator is min_speed.
+    half = estimate(car, one(vx=0.5, vy=0.0, omega=(0.55 / 0.3,) * 4))
+    np.testing.assert_allclose(half.slip_ratio, 0.05 * 0.5, rtol=1e-12)
+    assert fade(np.array([0.0, 0.25, 1.0, 7.0]), 1.0).tolist() == [0.0, 0.15625, 1.0, 1.0]
+    # Continuous at min_speed: just below it nearly the full value.
+    near = estimate(car, one(vx=0.999, omega=(1.0989 / 0.3,) * 4))
+    np.testing.assert_allclose(near.slip_ratio, 0.0999 / 1.0 * fade(np.array(0.999), 1.0),
+                               rtol=1e-9)
+    assert near.slip_ratio[0, 0] == pytest.approx(0.0999, rel=1e-5)
+
+
+def test_locked_wheel_at_speed_is_minus_one(car):
+    out = estimate(car, one(vx=20.0, yaw_rate=0.1, omega=(0.0, 60.0, 0.0, 0.0),
+                            steering=(0.05, 0.05, 0, 0)))
+    assert out.slip_ratio[0, 0] == -1.0 and out.slip_ratio[0, 2] == -1.0
+    assert out.slip_ratio[0, 3] == -1.0 and out.slip_ratio[0, 1] > -1.0
+
+
+def test_lifted_wheels_are_airborne_with_zero_load(car):
+    # 20 m/s^2 to the left: the left wheels' loads would be negative.
+    out = estimate(car, one(vx=20.0, yaw_rate=1.0, force=(0.0, 20.0, G)))
+    assert out.airborne[0].tolist() == [True, False, True, False]
+    assert out.normal_load[0, 0] == 0.0 and out.normal_load[0, 2] == 0.0
+    assert out.normal_load[0, 1] > 2 * STATIC_FRONT
+    # An IMU mounted upside down (REP 145 sign wrong) lifts every wheel.
+    assert estimate(car, one(force=(0, 0, -G))).airborne.all()
+
+
+def test_joint_sign_radius_and_reference_point():
+    config = build_config({'front_left.joint_sign': -1, 'rear_right.radius': 0.35,
+                           'vehicle.reference_to_cg': 1.0, 'front_right.camber': 0.02})
+    np.testing.assert_allclose(config.x, [2.2, 2.2, -0.5, -0.5])
+    out = estimate(config, one(vx=10.0, omega=(-10 / 0.3, 10 / 0.3, 10 / 0.3, 10 / 0.35)))
+    np.testing.assert_allclose(out.slip_ratio, 0.0, atol=1e-12)
+    np.testing.assert_array_equal(out.camber[0], [0.0, 0.02, 0.0, 0.0])
+    # Yawing about the odometry origin 1 m behind the CG: the rear axle (0.5 m behind the
+    # origin) moves to the right, v_y = r * x = -0.25 m/s, the front to the left.
+    turn = estimate(config, one(vx=10.0, yaw_rate=0.5, omega=(-10 / 0.3,) + (10 / 0.3,) * 3))
+    assert turn.slip_angle[0, 2] == pytest.approx(math.atan2(-0.25, 10.0 - 0.5 * 0.8))
+    assert turn.slip_angle[0, 0] == pytest.approx(math.atan2(1.1, 10.0 - 0.5 * 0.8))
+
+
+def test_rows_give_the_same_numbers_alone_or_in_a_whole_bag(car):
+    rng = np.random.default_rng(3)
+    n = 500
+    inputs = Inputs(joint_velocity=rng.normal(40, 20, (n, 4)),
+                    steering=rng.normal(0, 0.2, (n, 4)), vx=rng.normal(8, 8, n),
+                    vy=rng.normal(0, 1, n), yaw_rate=rng.normal(0, 0.5, n),
+                    specific_force=rng.normal((0, 0, G), 3, (n, 3)))
+    whole = estimate(car, inputs)
+    for i in range(0, n, 37):
+        row = estimate(car, Inputs(*(getattr(inputs, f)[i:i + 1] for f in (
+            'joint_velocity', 'steering', 'vx', 'vy', 'yaw_rate', 'specific_force'))))
+        for field in ('slip_ratio', 'slip_angle', 'normal_load', 'speed', 'camber'):
+            assert np.array_equal(getattr(row, field)[0], getattr(whole, field)[i]), field
+
+
+# Alignment ---------------------------------------------------------------------------
+
+def test_align_exact_interpolated_held_stale():
+    stamps = np.array([100, 120, 140, 300]) * MS
+    values = np.array([[0.0, 10.0], [2.0, 20.0], [4.0, 40.0], [6.0, 60.0]])
+    query = np.array([120, 125, 135, 150, 200, 90, 300, 400, 240, 220]) * MS
+    out, how = align(query, stamps, values, 80 * MS)
+    # 150, 200: 140 is within 80 ms but 300 is not: held. 240: 140 is 100 ms back, too old
+    # (a later sample alone is not enough). 220: both exactly 80 ms away: interpolated.
+    assert how.tolist() == [EXACT, INTERPOLATED, INTERPOLATED, HELD, HELD, STALE, EXACT,
+                            STALE, STALE, INTERPOLATED]
+    np.testing.assert_allclose(out[[0, 1, 2, 9]], [[2.0, 20.0], [2.5, 25.0], [3.5, 35.0],
+                                                   [5.0, 50.0]], rtol=1e-15)
+    np.testing.assert_array_equal(out[[3, 4, 6]], [[4.0, 40.0], [4.0, 40.0], [6.0, 60.0]])
+    assert np.isnan(out[[5, 7, 8]]).all()
+    out, how = align(np.array([5]), np.array([], dtype=np.int64), np.zeros((0, 2)), 10)
+    assert how.tolist() == [STALE] and out.shape == (1, 2)
+
+
+def test_sorted_stream_keeps_the_first_of_repeated_stamps():
+    stamps, values, repeats = sorted_stream(np.array([30, 10, 30, 20]),
+                                            np.array([[3.0], [1.0], [9.0], [2.0]]))
+    assert stamps.tolist() == [10, 20, 30] and values[:, 0].tolist() == [1.0, 2.0, 3.0]
+    assert repeats == 1
+    buffer = SampleBuffer(100, 1)
+    assert buffer.add(30, (3.0,)) and not buffer.add(30, (9.0,))
+
+
+def test_live_alignment_equals_the_offline_rule_whatever_the_arrival_order():
+    rng = np.random.default_rng(5)
+    imu_stamps = np.arange(0, 2000, 5) * MS  # 200 Hz
+    odom_stamps = np.arange(3, 2000, 20) * MS  # 50 Hz, offset
+    joint_stamps = np.arange(0, 1990, 10) * MS  # 100 Hz
+    imu_values = rng.normal(size=(len(imu_stamps), 4))
+    odom_values = rng.normal(size=(len(odom_stamps), 3))
+    offline_imu, imu_how = align(joint_stamps, imu_stamps, imu_values, 100 * MS)
+    offline_odom, odom_how = align(joint_stamps, odom_stamps, odom_values, 100 * MS)
+    aligner = LiveAligner(SampleBuffer(100 * MS, 4), SampleBuffer(100 * MS, 3), max_wait_s=1.0)
+    events = [(s, 'imu', i) for i, s in enumerate(imu_stamps)] + \
+        [(s, 'odom', i) for i, s in enumerate(odom_stamps)] + \
+        [(s, 'joint', i) for i, s in enumerate(joint_stamps)]
+    # Each message arrives up to 15 ms late: in order on its topic (as DDS delivers one
+    # publisher's messages), in any order across topics.
+    arrival, last = {}, {}
+    for stamp, kind, i in events:
+        last[kind] = arrival[(kind, i)] = max(last.get(kind, 0),
+                                              stamp + rng.integers(0, 15 * MS))
+    events.sort(key=lambda e: arrival[(e[1], e[2])])
+    released = []
+    for stamp, kind, i in events:
+        if kind == 'imu':
+            aligner.imu.add(int(stamp), tuple(imu_values[i]))
+        elif kind == 'odom':
+            aligner.odom.add(int(stamp), tuple(odom_values[i]))
+        else:
+            aligner.push(int(stamp), 0.0, i)
+        released += aligner.release(0.5)
+    released += aligner.release(2.0)  # the last ones wait out max_wait
+    assert [r.payload for r in released] == list(range(len(joint_stamps)))
+    for r in released[:-2]:
+        assert not r.waited_out
+        assert np.array_equal(r.imu, offline_imu[r.payload], equal_nan=True) and \
+            r.imu_outcome == imu_how[r.payload]
+        assert np.array_equal(r.odom, offline_odom[r.payload], equal_nan=True) and \
+            r.odom_outcome == odom_how[r.payload]
+    assert {r.odom_outcome for r in released} >= {INTERPOLATED}
+    assert {r.imu_outcome for r in released[:-2]} == {EXACT}
+
+
+def test_live_alignment_waits_then_holds():
+    aligner = LiveAligner(SampleBuffer(100 * MS, 1), SampleBuffer(100 * MS, 1), max_wait_s=0.05)
+    aligner.imu.add(0, (1.0,))
+    aligner.odom.add(0, (2.0,))
+    aligner.push(10 * MS, 1.00, 'a')
+    assert aligner.release(1.01) == [] and aligner.pending == 1
+    assert aligner.next_deadline() == pytest.approx(1.05)
+    (late,) = aligner.release(1.06)
+    assert late.waited_out and late.imu_outcome == HELD and late.imu.tolist() == [1.0]
+    aligner.push(20 * MS, 2.0, 'b')
+    aligner.imu.add(20 * MS, (3.0,))
+    assert aligner.release(2.0) == []  # odometry does not cover 20 ms yet
+    aligner.odom.add(30 * MS, (5.0,))
+    (ready,) = aligner.release(2.0)
+    assert ready.imu_outcome == EXACT and ready.imu.tolist() == [3.0]
+    assert ready.odom_outcome == INTERPOLATED and ready.odom.tolist() == [2.0 + 3.0 * 2 / 3]
+
+
+# Joints ---------------------------------------------------------------------------------
+
+def test_joint_reader_finds_names_in_any_order_and_reports_missing_ones(car):
+    reader = JointReader(car)
+    names = ['rear_right_wheel_joint', 'front_left_steering_joint', 'front_left_wheel_joint',
+             'front_right_wheel_joint', 'rear_left_wheel_joint', 'front_right_steering_joint']
+    got = reader.read(names, [4.0, 0.0, 1.0, 2.0, 3.0, 0.0], [0.0, 0.1, 0.0, 0.0, 0.0, 0.2])
+    assert got.velocity.tolist() == [1.0, 2.0, 3.0, 4.0]
+    assert got.steering.tolist() == [0.1, 0.2, 0.0, 0.0]
+    assert got.usable.all() and got.missing == ()
+    partial = reader.read(names[:5], [4.0, 0.0, 1.0, 2.0, float('nan')], [0.0, 0.1])
+    assert partial.usable.tolist() == [True, False, False, True]
+    assert partial.missing == ('front_right_steering_joint (position)',
+                               'rear_left_wheel_joint (velocity)')
+
+
+# Parameters and the params file ---------------------------------------------------------
+
+def test_defaults_are_the_demo_car_and_the_roll_share_follows_the_cg():
+    config = build_config({})
+    assert config['vehicle.front_roll_share'] == pytest.approx(1.2 / 2.7)
+    assert build_config({'vehicle.cg_to_front_axle': 1.35})['vehicle.front_roll_share'] == \
+        pytest.approx(0.5)
+    assert config.steering_joints == ('front_left_steering_joint',
+                                      'front_right_steering_joint', '', '')
+    assert config.steered.tolist() == [True, True, False, False]
+    assert not config.x.flags.writeable
+
+
+@pytest.mark.parametrize('values, message', [
+    ({'vehicle.cg_to_front_axle': 3.0}, 'vehicle.cg_to_front_axle: 3 m is behind'),
+    ({'vehicle.mass': 0.0}, 'vehicle.mass: must be a finite number in (0, inf)'),
+    ({'front_left.joint_sign': 0}, 'front_left.joint_sign: must be a finite number in one '
+     'of 1, -1'),
+    ({'vehicle.front_roll_share': 1.5}, 'vehicle.front_roll_share'),
+    ({'wheels': ['a', 'b', 'c']}, 'wheels: need four names'),
+    ({'rear_left.joint': 'front_left_wheel_joint'}, 'front_left_wheel_joint given to more'),
+    ({'front_left.joint': ''}, 'front_left.joint: must name'),
+    ({'vehicle.wheel_base': 2.0}, 'unknown parameter(s): vehicle.wheel_base'),
+    ({'yaw_rate_source': 'gps'}, 'yaw_rate_source: must be one of imu, odom'),
+    ({'min_speed': math.nan}, 'min_speed: must be a finite number'),
+])
+def test_bad_values_name_the_parameter(values, message):
+    with pytest.raises(ValueError) as error:
+        build_config(values)
+    assert message in str(error.value)
+
+
+def test_params_file_sections_nested_keys_and_ros_typing(tmp_path):
+    path = tmp_path / 'pair.yaml'
+    path.write_text("""
+/**:
+  ros__parameters:
+    use_sim_time: true
+    min_speed: 2.0
+tire_force_node:
+  ros__parameters:
+    model: dugoff
+tire_slip_estimator:
+  ros__parameters:
+    vehicle:
+      mass: 1200.0
+      cg_to_front_axle: 1.0
+    rear_left:
+      joint_sign: -1
+    something_else: 3
+""")
+    config, ignored = config_from_params_file(path)
+    assert config.mass == 1200.0 and config.min_speed == 2.0
+    assert config['vehicle.front_roll_share'] == pytest.approx(1.0 / 2.7)
+    assert config.joint_sign.tolist() == [1, 1, -1, 1]
+    assert ignored == ['something_else']
+    path.write_text('tire_slip_estimator:\n  ros__parameters:\n    vehicle:\n      mass: 1200\n')
+    with pytest.raises(ParamsFileError, match=r'vehicle\.mass: must be a floating-point '
+                       r'value \(write 1200\.0\)'):
+        config_from_params_file(path)
+    path.write_text('/car1/tire_slip_estimator:\n  ros__parameters:\n    vehicle:\n'
+                    '      cg_to_front_axle: 9.0\n')
+    with pytest.raises(ParamsFileError, match=r'pair\.yaml: key ros__parameters\.vehicle\.'
+                       'cg_to_front_axle: 9 m is behind'):
+        config_from_params_file(path)
+
+
+def test_the_room_imports_no_ros():
+    code = ('import sys, tire_force_node.estimation.params_file, '
+            'tire_force_node.estimation.alignment, tire_force_node.estimation.joints; '
+            'print(sorted(m for m in sys.modules if m.split(".")[0] in '
+            '("rclpy", "rosbags") or ".node" in m or ".bag" in m))')
+    result = subprocess.run([sys.executable, '-c', code], capture_output=True, text=True,
+                            check=True)
+    assert result.stdout.strip() == '[]'

@@ -1,0 +1,193 @@
+"""
+Aligning a sensor stream (IMU, odometry) to the joint_states stamps: by stamp, not arrival.
+
+The rule, for a query stamp t and a stream of samples sorted by header stamp, with the
+stream's timeout T (integer nanoseconds throughout):
+
+1. ``EXACT``: a sample stamped t exists: its values;
+2. ``INTERPOLATED``: samples a < t < b around it, both within T of t: linear interpolation
+   v_a + (v_b - v_a) (t - a) / (b - a);
+3. ``HELD``: a sample a < t within T, but none after t within T (the stream's end, or a
+   gap): a's values;
+4. ``STALE`` otherwise (no sample at or before t within T): no output for t.
+
+:func:`align` applies it to any number of query stamps at once. The offline tool calls it
+with a whole stream; the node (:class:`LiveAligner`) with the one or two samples around the
+stamp, after waiting (``max_wait``) for a sample at or after it: the same function on the
+same samples, so the same numbers. Of samples with the same stamp the first one counts.
+"""
+
+from __future__ import annotations
+
+import bisect
+from typing import Any, Generic, List, NamedTuple, Optional, Tuple, TypeVar
+
+import numpy as np
+
+EXACT, INTERPOLATED, HELD, STALE = 0, 1, 2, 3
+#: Name of each outcome, for counts and diagnostics.
+OUTCOMES = ('exact', 'interpolated', 'held', 'stale')
+#: How far back a live stream keeps samples, beyond its timeout, ns.
+KEEP_NS = 1_000_000_000
+
+
+def align(query_ns: np.ndarray, sample_ns: np.ndarray, values: np.ndarray,
+          timeout_ns: int) -> Tuple[np.ndarray, np.ndarray]:
+    """
+    Return (values at each query stamp, outcome of each) by the module's rule.
+
+    :param query_ns: int64 stamps, shape (N,).
+    :param sample_ns: int64 stamps of the stream, sorted ascending, no repeats, shape (M,).
+    :param values: the stream's values, shape (M, K).
+    :param timeout_ns: the stream's timeout T.
+    :returns: (N, K) float array (NaN where STALE) and (N,) int array of outcomes.
+    """
+    query_ns = np.asarray(query_ns, dtype=np.int64)
+    sample_ns = np.asarray(sample_ns, dtype=np.int64)
+    values = np.asarray(values, dtype=float)
+    values = values[:, None] if values.ndim == 1 else values
+    count = len(sample_ns)
+    if count == 0:
+        return np.full((len(query_ns), values.shape[1]), np.nan), np.full(len(query_ns), STALE)
+    after = np.searchsorted(sample_ns, query_ns, side='left')  # first sample >= t
+    at = np.minimum(after, count - 1)
+    before = np.maximum(after - 1, 0)
+    exact = (after < count) & (sample_ns[at] == query_ns)
+    has_before = (after > 0) & (query_ns - sample_ns[before] <= timeout_ns)
+    has_after = (after < count) & (sample_ns[at] - query_ns <= timeout_ns)
+    outcome = np.full(len(query_ns), STALE)
+    outcome[has_before] = HELD
+    outcome[has_before & has_after] = INTERPOLATED
+    outcome[exact] = EXACT
+    span = (sample_ns[at] - sample_ns[before]).astype(float)
+    weight = np.where(outcome == INTERPOLATED,
+                      (query_ns - sample_ns[before]).astype(float) / np.where(
+                          span > 0.0, span, 1.0), 0.0)
+    low = values[before]
+    result = low + weight[:, None] * (values[at] - low)
+    result[exact] = values[at[exact]]
+    result[outcome == STALE] = np.nan
+    return result, outcome
+
+
+def sorted_stream(stamp_ns: np.ndarray, values: np.ndarray
+                  ) -> Tuple[np.ndarray, np.ndarray, int]:
+    """
+    Return (stamps, values, repeats) of a recorded stream sorted by stamp, for :func:`align`.
+
+    Of samples with the same stamp the first (in recording order) is kept, as the node
+    keeps the first that arrives; ``repeats`` counts the others.
+    """
+    stamp_ns = np.asarray(stamp_ns, dtype=np.int64)
+    unique, first = np.unique(stamp_ns, return_index=True)
+    return unique, np.asarray(values, dtype=float)[first], len(stamp_ns) - len(unique)
+
+
+class SampleBuffer:
+    """A live stream's recent samples, sorted by stamp (arrival order may differ)."""
+
+    def __init__(self, timeout_ns: int, width: int) -> None:
+        """Keep samples of ``width`` values for a stream with timeout ``timeout_ns``."""
+        self.timeout_ns = timeout_ns
+        self.width = width
+        self._stamps: List[int] = []
+        self._rows: List[Tuple[float, ...]] = []
+
+    @property
+    def latest_ns(self) -> Optional[int]:
+        """Return the newest stamp held, or None."""
+        return self._stamps[-1] if self._stamps else None
+
+    def add(self, stamp_ns: int, row: Tuple[float, ...]) -> bool:
+        """Insert a sample in stamp order; return False (and drop it) for a repeated stamp."""
+        index = bisect.bisect_left(self._stamps, stamp_ns)
+        if index < len(self._stamps) and self._stamps[index] == stamp_ns:
+            return False
+        self._stamps.insert(index, stamp_ns)
+        self._rows.insert(index, row)
+        # Drop what no query can use any more: older than the newest by far more than T.
+        horizon = self._stamps[-1] - self.timeout_ns - KEEP_NS
+        drop = bisect.bisect_left(self._stamps, horizon)
+        if drop > 1:
+            del self._stamps[:drop - 1]
+            del self._rows[:drop - 1]
+        return True
+
+    def at(self, stamp_ns: int) -> Tuple[np.ndarray, int]:
+        """Return (values, outcome) at ``stamp_ns`` with :func:`align` on its neighbours."""
+        index = bisect.bisect_left(self._stamps, stamp_ns)
+        window = slice(max(index - 1, 0), index + 1)
+        stamps = self._stamps[window]
+        rows = self._rows[window]
+        values, outcome = align(np.array([stamp_ns], dtype=np.int64),
+                                np.array(stamps, dtype=np.int64),
+                                np.array(rows, dtype=float).reshape(len(stamps), self.width),
+                                self.timeout_ns)
+        return values[0], int(outcome[0])
+
+
+Payload = TypeVar('Payload')
+
+
+class Released(NamedTuple):
+    """A joint_states message whose IMU and odometry values are decided."""
+
+    stamp_ns: int
+    payload: Any
+    imu: np.ndarray
+    imu_outcome: int
+    odom: np.ndarray
+    odom_outcome: int
+    waited_out: bool  # released by max_wait, not by samples at or after its stamp
+
+
+class LiveAligner(Generic[Payload]):
+    """
+    The node's alignment: joint_states messages wait until IMU and odometry cover them.
+
+    A message is decided once both streams hold a sample at or after its stamp (so the
+    sample of the same stamp, or the one after it for interpolation, is there), or
+    ``max_wait_s`` after its arrival, whichever is first; messages are released in stamp
+    order.
+    """
+
+    def __init__(self, imu: SampleBuffer, odom: SampleBuffer, max_wait_s: float,
+                 max_pending: int = 1000) -> None:
+        """Wait for ``imu`` and ``odom``; ``max_pending`` bounds the waiting messages."""
+        self.imu = imu
+        self.odom = odom
+        self.max_wait_s = max_wait_s
+        self.max_pending = max_pending
+        self._pending: List[Tuple[int, float, Any]] = []
+
+    def push(self, stamp_ns: int, arrival_s: float, payload: Payload) -> None:
+        """Queue a joint_states message (stamp ns, arrival s on a steady clock)."""
+        keys = [item[0] for item in self._pending]
+        self._pending.insert(bisect.bisect_right(keys, stamp_ns),
+                             (stamp_ns, arrival_s, payload))
+
+    @property
+    def pending(self) -> int:
+        """Return the number of messages waiting."""
+        return len(self._pending)
+
+    def release(self, now_s: float) -> List[Released]:
+        """Return the messages that can be decided at ``now_s``, oldest stamp first."""
+        released = []
+        while self._pending:
+            stamp, arrival, payload = self._pending[0]
+            covered = all(s.latest_ns is not None and s.latest_ns >= stamp
+                          for s in (self.imu, self.odom))
+            waited_out = now_s - arrival >= self.max_wait_s
+            if not (covered or waited_out or len(self._pending) > self.max_pending):
+                break
+            self._pending.pop(0)
+            imu, imu_outcome = self.imu.at(stamp)
+            odom, odom_outcome = self.odom.at(stamp)
+            released.append(Released(stamp, payload, imu, imu_outcome, odom, odom_outcome,
+                                     not covered))
+        return released
+
+    def next_deadline(self) -> Optional[float]:
+        """Return when the oldest waiting message times out (steady s), or None."""
+        return self._pending[0][1] + self.max_wait_s if self._pending else None

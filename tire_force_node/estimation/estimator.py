@@ -1,0 +1,66 @@
+"""
+The estimation of one call: per-wheel slips, camber, load and speed from aligned inputs.
+
+:func:`estimate` is the one function the node (one row per joint_states message) and the
+offline tool (every row of a bag at once) both call; rows are independent, so a row gives
+the same numbers whichever way it is called (asserted in the tests).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from tire_force_node.estimation.kinematics import slips, wheel_frame_velocity
+from tire_force_node.estimation.loads import normal_loads
+from tire_force_node.estimation.parameters import EstimatorConfig
+
+
+@dataclass(frozen=True)
+class Inputs:
+    """
+    Aligned inputs of N instants (one per joint_states stamp), SI units.
+
+    ``joint_velocity`` (N, 4): wheel joint velocities, rad/s, as the joints report them
+    (``W.joint_sign`` makes rolling forward positive); ``steering`` (N, 4): steering angle
+    of each wheel, rad (0 for an unsteered wheel); ``vx``, ``vy`` (N,): velocity of the
+    odometry child frame's origin in that frame, m/s; ``yaw_rate`` (N,): rad/s;
+    ``specific_force`` (N, 3): the IMU's linear_acceleration (REP 145), m/s^2.
+    """
+
+    joint_velocity: np.ndarray
+    steering: np.ndarray
+    vx: np.ndarray
+    vy: np.ndarray
+    yaw_rate: np.ndarray
+    specific_force: np.ndarray
+
+
+@dataclass(frozen=True)
+class Estimates:
+    """
+    Per-wheel outputs, each of shape (N, 4) in the order of ``wheels``.
+
+    ``slip_ratio`` (-), ``slip_angle`` (rad), ``camber`` (rad), ``normal_load`` (N, 0 when
+    airborne), ``speed`` (m/s: the wheel centre's velocity along the wheel's heading,
+    negative in reverse), ``airborne`` (bool).
+    """
+
+    slip_ratio: np.ndarray
+    slip_angle: np.ndarray
+    camber: np.ndarray
+    normal_load: np.ndarray
+    speed: np.ndarray
+    airborne: np.ndarray
+
+
+def estimate(config: EstimatorConfig, inputs: Inputs) -> Estimates:
+    """Return the per-wheel estimates of ``inputs`` with the geometry of ``config``."""
+    v_x, v_y = wheel_frame_velocity(config.x, config.y, inputs.vx, inputs.vy,
+                                    inputs.yaw_rate, inputs.steering)
+    circumferential = inputs.joint_velocity * config.joint_sign * config.radius
+    kappa, alpha = slips(v_x, v_y, circumferential, config.min_speed)
+    loads, airborne = normal_loads(config.values, inputs.specific_force)
+    return Estimates(slip_ratio=kappa, slip_angle=alpha,
+                     camber=np.broadcast_to(config.camber, kappa.shape),
+                     normal_load=loads, speed=v_x, airborne=airborne)

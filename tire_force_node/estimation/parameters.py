@@ -1,0 +1,347 @@
+"""
+The estimator's parameters: specs (name, type, unit, range, default) and the validated config.
+
+The names are the contract shared by the node ``tire_slip_estimator`` and the offline tool
+``tire_force_estimate`` (both read them from the same ROS params YAML):
+
+* ``wheels``: four names, in the roles front left, front right, rear left, rear right;
+* per wheel W: ``W.joint``, ``W.steering_joint`` (empty: not steered), ``W.radius``,
+  ``W.joint_sign``, ``W.camber``;
+* ``vehicle.*``: mass, wheelbase, CG position and height, tracks, roll-stiffness share, and
+  where the CG is relative to the odometry child frame;
+* ``min_speed``, ``imu_timeout``, ``odom_timeout``, ``yaw_rate_source``.
+
+:func:`build_config` turns a mapping of values (any subset; the rest take their defaults)
+into an immutable :class:`EstimatorConfig`, or raises ``ValueError`` naming the first bad
+parameter. ``vehicle.front_roll_share`` defaults to the rear static share
+``cg_to_front_axle / wheelbase`` of the values given (:func:`default_value`).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+import math
+import re
+from typing import Any, Dict, Mapping, Optional, Sequence, Tuple
+
+import numpy as np
+
+DEFAULT_WHEELS = ('front_left', 'front_right', 'rear_left', 'rear_right')
+#: The roles of the four wheels, in the order of ``wheels``.
+ROLES = ('front left', 'front right', 'rear left', 'rear right')
+WHEEL_NAME = re.compile(r'^[A-Za-z][A-Za-z0-9_]*$')
+#: Parameters whose default is derived from others (None in their spec).
+FRONT_ROLL_SHARE = 'vehicle.front_roll_share'
+YAW_RATE_SOURCES = ('imu', 'odom')
+
+
+@dataclass(frozen=True)
+class Spec:
+    """
+    One parameter: its ROS name, type, default, unit, meaning and allowed values.
+
+    ``kind`` is ``float``, ``int``, ``bool``, ``string`` or ``string_list`` (the ROS
+    parameter type).
+    Numbers must lie in ``minimum``..``maximum`` (an end is excluded when its ``*_open``
+    flag is set); ``choices`` lists the allowed values of a string or an int. A ``default``
+    of None is derived from other values (:func:`default_value`). ``read_only``: fixed at
+    start (the node cannot change it at runtime).
+    """
+
+    name: str
+    kind: str
+    default: Any
+    unit: str
+    description: str
+    minimum: float = -math.inf
+    maximum: float = math.inf
+    minimum_open: bool = False
+    maximum_open: bool = False
+    choices: Tuple[Any, ...] = ()
+    read_only: bool = False
+
+    def range_text(self) -> str:
+        """Return the allowed values as text (``[0, 1]``, ``(0, inf)``, ``one of ...``)."""
+        if self.choices:
+            return 'one of ' + ', '.join(str(c) for c in self.choices)
+        if self.kind == 'string':
+            return 'a string'
+        if self.kind == 'bool':
+            return 'true or false'
+        if self.kind == 'string_list':
+            return 'a list of strings'
+        left = '(' if self.minimum_open or math.isinf(self.minimum) else '['
+        right = ')' if self.maximum_open or math.isinf(self.maximum) else ']'
+        return f'{left}{_number(self.minimum)}, {_number(self.maximum)}{right}'
+
+    def check(self, value: Any) -> Any:
+        """Return ``value`` in this spec's type, or raise ``ValueError`` naming the spec."""
+        if self.kind in ('float', 'int'):
+            if isinstance(value, bool) or not isinstance(value, (int, float)) or (
+                    self.kind == 'int' and not isinstance(value, int)):
+                wanted = 'a whole number' if self.kind == 'int' else 'a number'
+                raise ValueError(f'{self.name}: must be {wanted} in {self.range_text()}, '
+                                 f'got {value!r}')
+            number = int(value) if self.kind == 'int' else float(value)
+            if not (math.isfinite(number) and self._in_range(number)):
+                raise ValueError(f'{self.name}: must be a finite number in '
+                                 f'{self.range_text()}, got {value!r}')
+            return number
+        if self.kind == 'bool':
+            if not isinstance(value, bool):
+                raise ValueError(f'{self.name}: must be true or false, got {value!r}')
+            return value
+        if self.kind == 'bool':
+            if not isinstance(value, bool):
+                raise ValueError(f'{self.name}: must be true or false, got {value!r}')
+            return value
+        if self.kind == 'string_list':
+            if isinstance(value, str) or not all(isinstance(v, str) for v in value):
+                raise ValueError(f'{self.name}: must be a list of strings, got {value!r}')
+            return tuple(value)
+        if not isinstance(value, str) or (self.choices and value not in self.choices):
+            raise ValueError(f'{self.name}: must be {self.range_text()}, got {value!r}')
+        return value
+
+    def _in_range(self, number: float) -> bool:
+        if self.choices:
+            return number in self.choices
+        low = number > self.minimum if self.minimum_open else number >= self.minimum
+        high = number < self.maximum if self.maximum_open else number <= self.maximum
+        return low and high
+
+
+def _number(value: float) -> str:
+    return ('-inf' if value < 0 else 'inf') if math.isinf(value) else f'{value:g}'
+
+
+def _vehicle(name: str, default: Optional[float], unit: str, description: str,
+             **limits: Any) -> Spec:
+    return Spec(f'vehicle.{name}', 'float', default, unit, description, **limits)
+
+
+#: The parameters that are not per wheel, ``wheels`` first.
+GLOBAL_SPECS: Tuple[Spec, ...] = (
+    Spec('wheels', 'string_list', list(DEFAULT_WHEELS), '',
+         'Four wheel names W, in the roles front left, front right, rear left, rear right '
+         '(read-only). Each wheel has the outputs W/slip, W/load, W/velocity and the '
+         "parameters W.*; they must match the force node's wheels", read_only=True),
+    _vehicle('mass', 1600.0, 'kg', 'Vehicle mass (sprung and unsprung) carried by the four '
+             'wheels', minimum=0.0, minimum_open=True),
+    _vehicle('wheelbase', 2.7, 'm', 'Distance from the front to the rear axle',
+             minimum=0.0, minimum_open=True),
+    _vehicle('cg_to_front_axle', 1.2, 'm', 'Distance from the front axle back to the '
+             'centre of gravity (at most the wheelbase)', minimum=0.0),
+    _vehicle('cg_height', 0.55, 'm', 'Height of the centre of gravity above the ground',
+             minimum=0.0),
+    _vehicle('track_front', 1.6, 'm', "Front track: distance between the front wheels' "
+             'contact centres', minimum=0.0, minimum_open=True),
+    _vehicle('track_rear', 1.6, 'm', 'Rear track', minimum=0.0, minimum_open=True),
+    _vehicle('front_roll_share', None, '', 'Share of the lateral load transfer taken by '
+             'the front axle (its share of the roll stiffness); default the rear static '
+             'share cg_to_front_axle / wheelbase', minimum=0.0, maximum=1.0),
+    _vehicle('reference_to_cg', 0.0, 'm', 'How far the centre of gravity is ahead of the '
+             "odometry child frame's origin along x (negative: behind it); the odometry "
+             'twist is the velocity of that origin'),
+    Spec('min_speed', 'float', 1.0, 'm/s', 'Wheel-centre speed below which slip ratio and slip '
+         'angle are brought smoothly to 0 (and the slip-ratio denominator never falls '
+         'below)', minimum=0.0, minimum_open=True),
+    Spec('imu_timeout', 'float', 0.1, 's', 'Longest distance between a joint_states stamp '
+         'and the IMU samples used for it (by header stamps); farther ones are stale: no '
+         'output',
+         minimum=0.0, minimum_open=True),
+    Spec('odom_timeout', 'float', 0.1, 's', 'Longest distance between a joint_states stamp '
+         'and the odometry samples used for it (by header stamps); farther ones are stale: '
+         'no output', minimum=0.0, minimum_open=True),
+    Spec('yaw_rate_source', 'string', 'imu', '', "Where the yaw rate comes from: the IMU's "
+         "angular_velocity.z or the odometry's twist.angular.z", choices=YAW_RATE_SOURCES),
+)
+GLOBALS: Mapping[str, Spec] = {spec.name: spec for spec in GLOBAL_SPECS}
+#: Settings of the live node only (waiting for samples, force arrows); the offline tool
+#: reads the same file and skips them.
+NODE_ONLY_SPECS: Tuple[Spec, ...] = (
+    Spec('max_wait', 'float', 0.05, 's', 'Longest wait of a joint_states message for an IMU '
+         'and an odometry sample at or after its stamp (steady clock); then it is decided '
+         'with the samples there are (the latest held, or stale)', minimum=0.0),
+    Spec('publish_markers', 'bool', False, '', 'Publish visualization_msgs/MarkerArray arrows '
+         "of each wheel's Fx, Fy (from the force node's W/force) at its contact point on markers"),
+    Spec('marker_frame', 'string', 'base_link', '', 'frame_id of the arrows: the vehicle '
+         'frame, the odometry child frame whose origin the wheel positions are measured from'),
+    Spec('marker_scale', 'float', 0.0002, 'm/N', 'Arrow length per newton of force',
+         minimum=0.0, minimum_open=True),
+    Spec('marker_rate', 'float', 10.0, 'Hz', 'How often the arrows are published', minimum=0.0,
+         minimum_open=True, maximum=100.0),
+)
+NODE_ONLY: Mapping[str, Spec] = {spec.name: spec for spec in NODE_ONLY_SPECS}
+#: Leaf names of the per-wheel parameters ``W.<leaf>``.
+WHEEL_LEAVES = ('joint', 'steering_joint', 'radius', 'joint_sign', 'camber')
+
+
+def wheel_specs(wheel: str, role: int) -> Tuple[Spec, ...]:
+    """Return the specs of wheel ``wheel`` in role ``role`` (0..3, see ``ROLES``)."""
+    front = role < 2
+    return (
+        Spec(f'{wheel}.joint', 'string', f'{wheel}_wheel_joint', '',
+             f"JointState name of the {ROLES[role]} wheel's rotation joint (velocity in "
+             'rad/s)'),
+        Spec(f'{wheel}.steering_joint', 'string', f'{wheel}_steering_joint' if front else '',
+             '', f"JointState name of the {ROLES[role]} wheel's steering joint (position "
+             'in rad, positive steering left, about +z); empty: not steered'),
+        Spec(f'{wheel}.radius', 'float', 0.3, 'm', f'Effective rolling radius of the '
+             f'{ROLES[role]} wheel: omega * radius is its circumferential speed',
+             minimum=0.0, minimum_open=True),
+        Spec(f'{wheel}.joint_sign', 'int', 1, '', f"Sign of the {ROLES[role]} wheel's "
+             'joint velocity when it rolls forward', choices=(1, -1)),
+        Spec(f'{wheel}.camber', 'float', 0.0, 'rad', f'Static camber (inclination) of the '
+             f'{ROLES[role]} wheel, ISO sign: positive tilts the wheel top to the right '
+             '(-y)', minimum=-0.5, maximum=0.5),
+    )
+
+
+def check_wheels(wheels: Any) -> Tuple[str, ...]:
+    """Return four distinct valid wheel names as a tuple, or raise ``ValueError``."""
+    wheels = GLOBALS['wheels'].check(wheels)
+    if len(wheels) != len(ROLES):
+        raise ValueError(f'wheels: need four names ({", ".join(ROLES)}), got {list(wheels)}')
+    for wheel in wheels:
+        if not WHEEL_NAME.match(wheel):
+            raise ValueError(f'wheels: {wheel!r} is not a valid wheel name (a letter, then '
+                             'letters, digits or _)')
+        if wheel == 'vehicle' or wheel in GLOBALS or wheel in NODE_ONLY:
+            raise ValueError(f'wheels: {wheel!r} is reserved (a parameter name)')
+    if len(set(wheels)) != len(wheels):
+        raise ValueError(f'wheels: duplicate names in {list(wheels)}')
+    return wheels
+
+
+def specs_for(wheels: Sequence[str] = DEFAULT_WHEELS) -> Dict[str, Spec]:
+    """
+    Return every spec of an estimator with ``wheels`` (checked), by ROS name, in order.
+
+    The globals, each wheel's, then the node-only settings.
+    """
+    wheels = check_wheels(list(wheels))
+    specs = dict(GLOBALS)
+    for role, wheel in enumerate(wheels):
+        specs.update({spec.name: spec for spec in wheel_specs(wheel, role)})
+    specs.update({spec.name: spec for spec in NODE_ONLY_SPECS})
+    return specs
+
+
+def default_value(spec: Spec, values: Mapping[str, Any]) -> Any:
+    """
+    Return the default of ``spec`` given the other ``values`` (with defaults filled).
+
+    Only ``vehicle.front_roll_share`` depends on others: the rear static share.
+    """
+    if spec.default is not None:
+        return list(spec.default) if isinstance(spec.default, list) else spec.default
+    return float(values['vehicle.cg_to_front_axle']) / float(values['vehicle.wheelbase'])
+
+
+@dataclass(frozen=True)
+class EstimatorConfig:
+    """
+    A validated parameter set, with the per-wheel arrays the estimation uses.
+
+    ``values`` holds every parameter by ROS name; the arrays are in the order of
+    ``wheels`` (read-only numpy arrays): wheel-centre positions ``x``, ``y`` (m, from the
+    odometry child frame's origin, x forward, y left), rolling ``radius`` (m), ``joint_sign``,
+    static ``camber`` (rad), and ``steered`` (bool).
+    """
+
+    values: Mapping[str, Any]
+    wheels: Tuple[str, ...]
+    joints: Tuple[str, ...]
+    steering_joints: Tuple[str, ...]
+    x: np.ndarray
+    y: np.ndarray
+    radius: np.ndarray
+    joint_sign: np.ndarray
+    camber: np.ndarray
+    steered: np.ndarray
+
+    def __getitem__(self, name: str) -> Any:
+        """Return the value of the parameter ``name``."""
+        return self.values[name]
+
+    @property
+    def mass(self) -> float:
+        """Return the vehicle mass, kg."""
+        return self.values['vehicle.mass']
+
+    @property
+    def min_speed(self) -> float:
+        """Return the speed below which slips fade to 0, m/s."""
+        return self.values['min_speed']
+
+
+def complete(values: Mapping[str, Any]) -> Dict[str, Any]:
+    """
+    Return ``values`` with every missing parameter at its default, in spec order.
+
+    Raises ``ValueError`` for an unknown name or a bad ``wheels``; other values are not
+    checked here (:func:`build_config` does).
+    """
+    wheels = check_wheels(values.get('wheels', GLOBALS['wheels'].default))
+    specs = specs_for(wheels)
+    unknown = sorted(set(values) - set(specs))
+    if unknown:
+        raise ValueError(f'unknown parameter(s): {", ".join(unknown)}')
+    result: Dict[str, Any] = {}
+    for name, spec in specs.items():
+        if name in values:
+            result[name] = values[name]
+        elif spec.default is not None:
+            result[name] = default_value(spec, result)
+    if FRONT_ROLL_SHARE not in result:
+        try:
+            result[FRONT_ROLL_SHARE] = default_value(specs[FRONT_ROLL_SHARE], result)
+        except (TypeError, ValueError, ZeroDivisionError):
+            result[FRONT_ROLL_SHARE] = math.nan  # the geometry's own error is raised first
+    return {name: result[name] for name in specs}
+
+
+def _check_cg(checked: Mapping[str, Any]) -> None:
+    wheelbase, cg = checked['vehicle.wheelbase'], checked['vehicle.cg_to_front_axle']
+    if cg > wheelbase:
+        raise ValueError(f'vehicle.cg_to_front_axle: {cg:g} m is behind the rear axle '
+                         f'(wheelbase {wheelbase:g} m)')
+
+
+def build_config(values: Mapping[str, Any]) -> EstimatorConfig:
+    """Return the config of ``values`` over the defaults; raise ``ValueError`` if invalid."""
+    full = complete(values)
+    specs = specs_for(full['wheels'])
+    checked: Dict[str, Any] = {}
+    for name, value in full.items():
+        if name == FRONT_ROLL_SHARE:  # its default needs a valid geometry: check that first
+            _check_cg(checked)
+        checked[name] = specs[name].check(value)
+    wheelbase = checked['vehicle.wheelbase']
+    wheels = checked['wheels']
+    joints = tuple(checked[f'{w}.joint'] for w in wheels)
+    steering = tuple(checked[f'{w}.steering_joint'] for w in wheels)
+    for wheel, joint in zip(wheels, joints):
+        if not joint:
+            raise ValueError(f"{wheel}.joint: must name the wheel's joint, got an empty string")
+    named = [j for j in joints + steering if j]
+    repeated = sorted({j for j in named if named.count(j) > 1})
+    if repeated:
+        raise ValueError(f'joint name(s) {", ".join(repeated)} given to more than one '
+                         'wheel or steering joint')
+    front_x = checked['vehicle.reference_to_cg'] + checked['vehicle.cg_to_front_axle']
+    half_tracks = (checked['vehicle.track_front'] / 2.0, checked['vehicle.track_rear'] / 2.0)
+
+    def array(items: Sequence[Any], dtype: Any = float) -> np.ndarray:
+        result = np.array(items, dtype=dtype)
+        result.flags.writeable = False
+        return result
+    return EstimatorConfig(
+        values=checked, wheels=wheels, joints=joints, steering_joints=steering,
+        x=array([front_x, front_x, front_x - wheelbase, front_x - wheelbase]),
+        y=array([half_tracks[0], -half_tracks[0], half_tracks[1], -half_tracks[1]]),
+        radius=array([checked[f'{w}.radius'] for w in wheels]),
+        joint_sign=array([checked[f'{w}.joint_sign'] for w in wheels]),
+        camber=array([checked[f'{w}.camber'] for w in wheels]),
+        steered=array([bool(s) for s in steering], bool))
