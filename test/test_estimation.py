@@ -339,7 +339,8 @@ def test_the_room_imports_no_ros():
     code = ('import sys, tire_force_node.estimation.params_file, '
             'tire_force_node.estimation.alignment, tire_force_node.estimation.joints; '
             'print(sorted(m for m in sys.modules if m.split(".")[0] in '
-            '("rclpy", "rosbags") or ".node" in m or ".bag" in m))')
+            '("rclpy", "rosbags") or m.startswith(("tire_force_node.node", '
+            '"tire_force_node.bag"))))')
     result = subprocess.run([sys.executable, '-c', code], capture_output=True, text=True,
                             check=True)
     assert result.stdout.strip() == '[]'
