@@ -47,11 +47,11 @@ BASE_FRAME = 'base_link'
 ODOM_FRAME = 'odom'
 #: Standard deviations of the sensor noise at ``noise`` 1 (SI units).
 NOISE = {
-    'wheel_speed': 0.05,       # rad/s, joint velocity of each wheel
+    'wheel_speed': 0.02,       # rad/s, joint velocity of each wheel
     'steering': 5e-4,          # rad, steering joint position
     'acceleration': 0.05,      # m/s^2, each axis of the IMU's specific force
     'angular_velocity': 0.002,  # rad/s, each axis of the IMU's gyro
-    'velocity': 0.02,          # m/s, odometry twist linear x and y
+    'velocity': 0.01,          # m/s, odometry twist linear x and y
     'yaw_rate': 0.002,         # rad/s, odometry twist angular z
     'force': 50.0,             # N, measured Fx and Fy
 }
