@@ -4,7 +4,7 @@ from pathlib import Path
 
 import numpy as np
 from tire_force_node.bag import report
-from tire_force_node.bag.comparison import BagInputs, evaluate
+from tire_force_node.bag.comparison import BagInputs, evaluate, ModelRecord
 from tire_force_node.bag.samples import WheelSamples
 from tire_force_node.models import make_model
 
@@ -96,3 +96,25 @@ def test_legends_cover_no_data(monkeypatch):
         assert len(legends) == 1 and len(legends[0].get_texts()) >= len(MODELS)
         assert legends_over_axes(figure) == [], figure.get_suptitle()
         report.plt.close(figure)
+
+
+def test_switches_before_a_time_window_are_not_drawn(monkeypatch):
+    # Samples from 1 s on (a --from 1 window); the node switched at 0.5 s and at 1.5 s.
+    count = 100
+    stamps = 1_000_000_000 + np.arange(count) * 10_000_000
+    samples = {'front_left': WheelSamples('front_left', stamps, np.full(count, -0.05),
+                                          np.full(count, 0.02), np.zeros(count),
+                                          np.full(count, 4000.0), np.full(count, 15.0))}
+    records = [ModelRecord(0, 'magic_formula', {}), ModelRecord(500_000_000, 'dugoff', {}),
+               ModelRecord(1_500_000_000, 'mf61', {})]
+    bag = BagInputs(Path('bag'), ['front_left'], samples, records=records)
+    comparison = evaluate([bag], {'dugoff': make_model('dugoff')}, 'magic_formula',
+                          make_model('magic_formula'), window=(1.0, None))
+    figures = figures_of(monkeypatch)
+    report.plot_time_series(comparison, Path('.'))
+    lines = [line.get_xdata()[0] for ax in figures[0].axes for line in ax.get_lines()
+             if line.get_linestyle() == '--']
+    assert lines == [0.5, 0.5]  # the 1.5 s switch, 0.5 s into the plotted time, per column
+    assert [t.get_text() for t in figures[0].axes[0].texts] == ['→ mf61']
+    assert figures[0].axes[0].get_xlim()[0] > -0.1
+    report.plt.close(figures[0])

@@ -243,7 +243,8 @@ def plot_time_series(comparison: Comparison, out: Path) -> List[Path]:
                                     squeeze=False, sharex=True, layout='constrained')
         start = min(int(comparison.series[w].samples.stamp[comparison.series[w].bag ==
                                                            number][0]) for w in wheels)
-        records = comparison.records.get(str(bag), [])
+        # The switches inside the plotted time (a --from window may start after some).
+        records = [r for r in comparison.records.get(str(bag), [])[1:] if r.from_stamp_ns >= start]
         for row, wheel in enumerate(wheels):
             series = comparison.series[wheel]
             mine = series.bag == number
@@ -258,12 +259,12 @@ def plot_time_series(comparison: Comparison, out: Path) -> List[Path]:
                 if series.node is not None and comparison.reference != 'recorded':
                     ax.plot(time, series.node[force][mine], ':', color='black',
                             linewidth=1.4, label='node output (W/force)')
-                for record in records[1:]:
+                for record in records:
                     ax.axvline((record.from_stamp_ns - start) / NS_PER_S, color='red',
                                linestyle='--', linewidth=1.0)
                 ax.set_ylabel(f'{wheel}\n{force.upper()[0]}{force[1]} [N]', fontsize=8)
                 ax.grid(True, alpha=0.3)
-        for record in records[1:]:
+        for record in records:
             axes[0][0].annotate(f'→ {record.model}', ((record.from_stamp_ns - start)
                                                       / NS_PER_S, 1.0),
                                 xycoords=('data', 'axes fraction'), fontsize=7, color='red',
