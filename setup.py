@@ -47,6 +47,8 @@ setup(
             'tire_force_make_bag = tire_force_node.bag.make_bag:main',
             'tire_force_replay = tire_force_node.bag.replay:main',
             'tire_force_compare = tire_force_node.bag.compare:main',
+            'tire_force_estimate = tire_force_node.bag.estimate:main',
+            'tire_slip_estimator = tire_force_node.node.slip_estimator:main',
         ],
     },
 )

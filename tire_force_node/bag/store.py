@@ -279,6 +279,11 @@ class BagReader:
             raise BagError(self.path, f'has message type {self.topics[topic]}, expected '
                            f'{msgtype}', topic)
 
+    def definitions(self) -> Dict[str, Tuple[str, str]]:
+        """Return {topic: (message definition text, RIHS01 digest)} as the bag stores them."""
+        with reading(self.path):
+            return {c.topic: (c.msgdef.data, c.digest) for c in self.library.connections}
+
     def messages(self, topics: Sequence[str]) -> Iterator[Tuple[str, int, bytes]]:
         """Yield (topic, log time ns, CDR bytes) of ``topics`` in log-time order per file."""
         with reading(self.path):
@@ -358,12 +363,19 @@ class BagWriter:
         """Finish the storage file and write ``metadata.yaml``."""
         self._writer.close()
 
-    def add_topic(self, topic: str, msgtype: str) -> None:
-        """Register ``topic`` with message type ``msgtype`` (once)."""
+    def add_topic(self, topic: str, msgtype: str,
+                  definition: Optional[Tuple[str, str]] = None) -> None:
+        """
+        Register ``topic`` with message type ``msgtype`` (once).
+
+        ``definition``: (message definition text, RIHS01 digest) for a type the ROS 2 Jazzy
+        typestore does not know (see ``BagReader.definitions``).
+        """
         if topic not in self._connections:
+            source: Dict[str, Any] = {'typestore': TYPESTORE} if definition is None else {
+                'msgdef': definition[0], 'rihs01': definition[1]}
             try:
-                self._connections[topic] = self._writer.add_connection(
-                    topic, msgtype, typestore=TYPESTORE)
+                self._connections[topic] = self._writer.add_connection(topic, msgtype, **source)
             except WriterError as error:
                 raise ToolError(f'{self.path}: cannot add topic {topic}: {error}') from None
 

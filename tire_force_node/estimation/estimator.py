@@ -54,6 +54,20 @@ class Estimates:
     airborne: np.ndarray
 
 
+def aligned_inputs(config: EstimatorConfig, joint_velocity: np.ndarray, steering: np.ndarray,
+                   imu: np.ndarray, odom: np.ndarray) -> Inputs:
+    """
+    Return the :class:`Inputs` of N instants from aligned rows of the three topics.
+
+    :param imu: (N, 4) rows (f_x, f_y, f_z, yaw rate) of the IMU at the joint_states stamps.
+    :param odom: (N, 3) rows (vx, vy, yaw rate) of the odometry at the same stamps.
+    The yaw rate comes from the stream ``yaw_rate_source`` names.
+    """
+    yaw_rate = imu[:, 3] if config['yaw_rate_source'] == 'imu' else odom[:, 2]
+    return Inputs(joint_velocity=joint_velocity, steering=steering, vx=odom[:, 0],
+                  vy=odom[:, 1], yaw_rate=yaw_rate, specific_force=imu[:, :3])
+
+
 def estimate(config: EstimatorConfig, inputs: Inputs) -> Estimates:
     """Return the per-wheel estimates of ``inputs`` with the geometry of ``config``."""
     v_x, v_y = wheel_frame_velocity(config.x, config.y, inputs.vx, inputs.vy,

@@ -164,13 +164,14 @@ NODE_ONLY_SPECS: Tuple[Spec, ...] = (
          'and an odometry sample at or after its stamp (steady clock); then it is decided '
          'with the samples there are (the latest held, or stale)', minimum=0.0),
     Spec('publish_markers', 'bool', False, '', 'Publish visualization_msgs/MarkerArray arrows '
-         "of each wheel's Fx, Fy (from the force node's W/force) at its contact point on markers"),
+         "of each wheel's Fx, Fy (from the force node's W/force) at its contact point on markers "
+         '(read-only)', read_only=True),
     Spec('marker_frame', 'string', 'base_link', '', 'frame_id of the arrows: the vehicle '
          'frame, the odometry child frame whose origin the wheel positions are measured from'),
     Spec('marker_scale', 'float', 0.0002, 'm/N', 'Arrow length per newton of force',
          minimum=0.0, minimum_open=True),
-    Spec('marker_rate', 'float', 10.0, 'Hz', 'How often the arrows are published', minimum=0.0,
-         minimum_open=True, maximum=100.0),
+    Spec('marker_rate', 'float', 10.0, 'Hz', 'How often the arrows are published (read-only)',
+         minimum=0.0, minimum_open=True, maximum=100.0, read_only=True),
 )
 NODE_ONLY: Mapping[str, Spec] = {spec.name: spec for spec in NODE_ONLY_SPECS}
 #: Leaf names of the per-wheel parameters ``W.<leaf>``.

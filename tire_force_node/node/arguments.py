@@ -20,7 +20,7 @@ from __future__ import annotations
 import argparse
 import re
 import sys
-from typing import List, Optional, Sequence, TextIO
+from typing import Callable, List, Optional, Sequence, TextIO
 
 from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
 from rclpy.utilities import remove_ros_args
@@ -92,33 +92,37 @@ def ros_error_text(error: BaseException) -> str:
     return _SOURCE_LOCATION.sub('', ' '.join(str(error).split()))
 
 
-def _error(text: str, status: int, stderr: TextIO) -> int:
-    print(f'{PROG}: error: {text}', file=stderr)
+def _error(prog: str, text: str, status: int, stderr: TextIO) -> int:
+    print(f'{prog}: error: {text}', file=stderr)
     return status
 
 
 def check(argv: Sequence[str], stdout: Optional[TextIO] = None,
-          stderr: Optional[TextIO] = None) -> Optional[int]:
+          stderr: Optional[TextIO] = None,
+          make_parser: Callable[[], argparse.ArgumentParser] = parser) -> Optional[int]:
     """
     Handle the command line ``argv`` (program name first) as far as it ends the program.
 
     Return the exit status after printing the help or an error line, or ``None`` when the
-    node is to run with these arguments.
+    node is to run with these arguments. ``make_parser`` gives the help of the node (its
+    ``prog`` names it in every line); the default is this node's.
     """
     stdout = stdout or sys.stdout
     stderr = stderr or sys.stderr
+    help_parser = make_parser()
+    prog = help_parser.prog
     try:
         own: List[str] = remove_ros_args(list(argv))[1:]
     except _rclpy.UnknownROSArgsError as error:
-        return _error(f'unknown ROS argument(s) {error}; see {PROG} --help', USAGE_ERROR,
-                      stderr)
+        return _error(prog, f'unknown ROS argument(s) {error}; see {prog} --help',
+                      USAGE_ERROR, stderr)
     except _rclpy.RCLError as error:
-        return _error(ros_error_text(error), ROS_ARGUMENT_ERROR, stderr)
-    arguments, unknown = parser().parse_known_args(own)
+        return _error(prog, ros_error_text(error), ROS_ARGUMENT_ERROR, stderr)
+    arguments, unknown = help_parser.parse_known_args(own)
     if arguments.help:
-        parser().print_help(stdout)
+        help_parser.print_help(stdout)
         return 0
     if unknown:
-        return _error(f'unrecognized argument(s): {" ".join(unknown)} (ROS arguments go '
-                      f'after --ros-args; see {PROG} --help)', USAGE_ERROR, stderr)
+        return _error(prog, f'unrecognized argument(s): {" ".join(unknown)} (ROS arguments '
+                      f'go after --ros-args; see {prog} --help)', USAGE_ERROR, stderr)
     return None

@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import math
 import textwrap
-from typing import Any, Dict, List, Sequence
+from typing import Any, Dict, Iterable, List, Sequence, Tuple
 
 from rcl_interfaces.msg import ParameterDescriptor
 from tire_force_node.node.parameters import DEFAULT_WHEELS, ParameterTable
@@ -63,27 +63,38 @@ def _comment(text: str, indent: str) -> List[str]:
                          subsequent_indent=indent + '#   ')
 
 
-def render(wheels: Sequence[str] = DEFAULT_WHEELS) -> str:
-    """Return the YAML text of every parameter of a node with ``wheels``."""
-    table = ParameterTable(wheels)
-    top: List[tuple] = [USE_SIM_TIME]
+def section(node_key: str, entries: Iterable[Tuple[str, Any, ParameterDescriptor]]
+            ) -> List[str]:
+    """
+    Return the YAML lines of one node's section: ``node_key:``, ``ros__parameters:``.
+
+    ``entries`` are (dotted name, default, descriptor); each value is preceded by its
+    description as a comment, and dotted names are nested one level (``group: leaf:``).
+    """
+    top: List[tuple] = []
     groups: Dict[str, List[tuple]] = {}
-    for name, default, descriptor in table.declarations():
+    for name, default, descriptor in entries:
         group, dot, leaf = name.partition('.')
         if dot:
             groups.setdefault(group, []).append((leaf, default, descriptor))
         else:
             top.append((name, default, descriptor))
-    lines = [HEADER.rstrip('\n'), '/**:', '  ros__parameters:']
+    lines = [f'{node_key}:', '  ros__parameters:']
     for name, default, descriptor in top:
         lines += _comment(descriptor.description, '    ')
         lines.append(f'    {name}: {scalar(default)}')
-    for group, entries in groups.items():
+    for group, grouped in groups.items():
         lines.append(f'    {group}:')
-        for name, default, descriptor in entries:
+        for name, default, descriptor in grouped:
             lines += _comment(descriptor.description, '      ')
             lines.append(f'      {name}: {scalar(default)}')
-    return '\n'.join(lines) + '\n'
+    return lines
+
+
+def render(wheels: Sequence[str] = DEFAULT_WHEELS) -> str:
+    """Return the YAML text of every parameter of a node with ``wheels``."""
+    entries = [USE_SIM_TIME, *ParameterTable(wheels).declarations()]
+    return '\n'.join([HEADER.rstrip('\n'), *section('/**', entries)]) + '\n'
 
 
 def _type_name(value: Any) -> str:
@@ -105,11 +116,17 @@ def render_markdown(wheels: Sequence[str] = DEFAULT_WHEELS) -> str:
              'or `config/tire_force_node.yaml` is stale. Each row is also the parameter\'s',
              '`ParameterDescriptor` (`ros2 param describe`). Wheel parameters are shown for the',
              'default wheels.', '',
-             '| parameter | type | default | at runtime | meaning, unit and allowed values |',
+             *markdown_table(rows)]
+    return '\n'.join(lines) + '\n'
+
+
+def markdown_table(entries: Iterable[Tuple[str, Any, ParameterDescriptor]]) -> List[str]:
+    """Return the Markdown table lines of (name, default, descriptor) entries."""
+    lines = ['| parameter | type | default | at runtime | meaning, unit and allowed values |',
              '|---|---|---|---|---|']
-    for name, default, descriptor in rows:
+    for name, default, descriptor in entries:
         runtime = 'read-only' if descriptor.read_only else 'yes'
         text = descriptor.description.replace('|', '\\|')
         lines.append(f'| `{name}` | {_type_name(default)} | `{scalar(default)}` | {runtime} '
                      f'| {text} |')
-    return '\n'.join(lines) + '\n'
+    return lines

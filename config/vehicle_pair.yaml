@@ -1,0 +1,289 @@
+# Parameters of the pair tire_slip_estimator + tire_force_node (launch/vehicle_pair.launch.py),
+# each with its meaning, unit and range; the estimator at the demo car's values.
+# Generated from the parameter specs by
+#   python -m tire_force_node.node.pair_config config/vehicle_pair.yaml --markdown docs/estimator_parameters.md
+# Start the pair with it:
+#   ros2 launch tire_force_node vehicle_pair.launch.py params_file:=config/vehicle_pair.yaml
+# Offline, the same file:
+#   tire_force_estimate IN OUT --params-file config/vehicle_pair.yaml
+# Floating-point values need a decimal point (1.0, not 1): ROS parameters are typed.
+/**:
+  ros__parameters:
+    # Use /clock (simulation or bag time) instead of the system clock: diagnostics stamps and
+    #   period, arrival times of unstamped messages
+    use_sim_time: false
+tire_slip_estimator:
+  ros__parameters:
+    # Four wheel names W, in the roles front left, front right, rear left, rear right (read-only).
+    #   Each wheel has the outputs W/slip, W/load, W/velocity and the parameters W.*; they must
+    #   match the force node's wheels; allowed: a list of strings
+    wheels: [front_left, front_right, rear_left, rear_right]
+    # Wheel-centre speed below which slip ratio and slip angle are brought smoothly to 0 (and the
+    #   slip-ratio denominator never falls below); unit: m/s; allowed: (0, inf)
+    min_speed: 1.0
+    # Longest distance between a joint_states stamp and the IMU samples used for it (by header
+    #   stamps); farther ones are stale: no output; unit: s; allowed: (0, inf)
+    imu_timeout: 0.1
+    # Longest distance between a joint_states stamp and the odometry samples used for it (by header
+    #   stamps); farther ones are stale: no output; unit: s; allowed: (0, inf)
+    odom_timeout: 0.1
+    # Where the yaw rate comes from: the IMU's angular_velocity.z or the odometry's
+    #   twist.angular.z; allowed: one of imu, odom
+    yaw_rate_source: imu
+    # Longest wait of a joint_states message for an IMU and an odometry sample at or after its
+    #   stamp (steady clock); then it is decided with the samples there are (the latest held, or
+    #   stale); unit: s; allowed: [0, inf)
+    max_wait: 0.05
+    # Publish visualization_msgs/MarkerArray arrows of each wheel's Fx, Fy (from the force node's
+    #   W/force) at its contact point on markers (read-only); allowed: true or false
+    publish_markers: false
+    # frame_id of the arrows: the vehicle frame, the odometry child frame whose origin the wheel
+    #   positions are measured from; allowed: a string
+    marker_frame: base_link
+    # Arrow length per newton of force; unit: m/N; allowed: (0, inf)
+    marker_scale: 0.0002
+    # How often the arrows are published (read-only); unit: Hz; allowed: (0, 100]
+    marker_rate: 10.0
+    vehicle:
+      # Vehicle mass (sprung and unsprung) carried by the four wheels; unit: kg; allowed: (0, inf)
+      mass: 1600.0
+      # Distance from the front to the rear axle; unit: m; allowed: (0, inf)
+      wheelbase: 2.7
+      # Distance from the front axle back to the centre of gravity (at most the wheelbase); unit:
+      #   m; allowed: [0, inf)
+      cg_to_front_axle: 1.2
+      # Height of the centre of gravity above the ground; unit: m; allowed: [0, inf)
+      cg_height: 0.55
+      # Front track: distance between the front wheels' contact centres; unit: m; allowed: (0, inf)
+      track_front: 1.6
+      # Rear track; unit: m; allowed: (0, inf)
+      track_rear: 1.6
+      # Share of the lateral load transfer taken by the front axle (its share of the roll
+      #   stiffness); default the rear static share cg_to_front_axle / wheelbase; allowed: [0, 1]
+      front_roll_share: 0.4444444444444444
+      # How far the centre of gravity is ahead of the odometry child frame's origin along x
+      #   (negative: behind it); the odometry twist is the velocity of that origin; unit: m;
+      #   allowed: (-inf, inf)
+      reference_to_cg: 0.0
+    front_left:
+      # JointState name of the front left wheel's rotation joint (velocity in rad/s); allowed: a
+      #   string
+      joint: front_left_wheel_joint
+      # JointState name of the front left wheel's steering joint (position in rad, positive
+      #   steering left, about +z); empty: not steered; allowed: a string
+      steering_joint: front_left_steering_joint
+      # Effective rolling radius of the front left wheel: omega * radius is its circumferential
+      #   speed; unit: m; allowed: (0, inf)
+      radius: 0.3
+      # Sign of the front left wheel's joint velocity when it rolls forward; allowed: one of 1, -1
+      joint_sign: 1
+      # Static camber (inclination) of the front left wheel, ISO sign: positive tilts the wheel top
+      #   to the right (-y); unit: rad; allowed: [-0.5, 0.5]
+      camber: 0.0
+    front_right:
+      # JointState name of the front right wheel's rotation joint (velocity in rad/s); allowed: a
+      #   string
+      joint: front_right_wheel_joint
+      # JointState name of the front right wheel's steering joint (position in rad, positive
+      #   steering left, about +z); empty: not steered; allowed: a string
+      steering_joint: front_right_steering_joint
+      # Effective rolling radius of the front right wheel: omega * radius is its circumferential
+      #   speed; unit: m; allowed: (0, inf)
+      radius: 0.3
+      # Sign of the front right wheel's joint velocity when it rolls forward; allowed: one of 1, -1
+      joint_sign: 1
+      # Static camber (inclination) of the front right wheel, ISO sign: positive tilts the wheel
+      #   top to the right (-y); unit: rad; allowed: [-0.5, 0.5]
+      camber: 0.0
+    rear_left:
+      # JointState name of the rear left wheel's rotation joint (velocity in rad/s); allowed: a
+      #   string
+      joint: rear_left_wheel_joint
+      # JointState name of the rear left wheel's steering joint (position in rad, positive steering
+      #   left, about +z); empty: not steered; allowed: a string
+      steering_joint: ''
+      # Effective rolling radius of the rear left wheel: omega * radius is its circumferential
+      #   speed; unit: m; allowed: (0, inf)
+      radius: 0.3
+      # Sign of the rear left wheel's joint velocity when it rolls forward; allowed: one of 1, -1
+      joint_sign: 1
+      # Static camber (inclination) of the rear left wheel, ISO sign: positive tilts the wheel top
+      #   to the right (-y); unit: rad; allowed: [-0.5, 0.5]
+      camber: 0.0
+    rear_right:
+      # JointState name of the rear right wheel's rotation joint (velocity in rad/s); allowed: a
+      #   string
+      joint: rear_right_wheel_joint
+      # JointState name of the rear right wheel's steering joint (position in rad, positive
+      #   steering left, about +z); empty: not steered; allowed: a string
+      steering_joint: ''
+      # Effective rolling radius of the rear right wheel: omega * radius is its circumferential
+      #   speed; unit: m; allowed: (0, inf)
+      radius: 0.3
+      # Sign of the rear right wheel's joint velocity when it rolls forward; allowed: one of 1, -1
+      joint_sign: 1
+      # Static camber (inclination) of the rear right wheel, ISO sign: positive tilts the wheel top
+      #   to the right (-y); unit: rad; allowed: [-0.5, 0.5]
+      camber: 0.0
+tire_force_node:
+  ros__parameters:
+    # Wheel names W (read-only). Each wheel has the inputs W/slip, W/load, W/velocity, the output
+    #   W/force and the parameter W.frame_id
+    wheels: [front_left, front_right, rear_left, rear_right]
+    # Tire model published on W/force, changeable at runtime; allowed: one of magic_formula,
+    #   dugoff, modified_dugoff, mf61
+    model: magic_formula
+    # Also publish W/force/<model> for every model, for side-by-side comparison
+    publish_all_models: false
+    # Wheel-plane speed u in m/s used for a slip message when its wheel has no W/velocity within
+    #   velocity_timeout of it (none yet, or only older ones); allowed: [0, inf]
+    speed: 15.0
+    # Longest time in s between a slip message and its wheel's latest load (by header stamps; by
+    #   arrival time when a stamp is zero); older loads make the slip stale; allowed: [0, inf]
+    load_timeout: 0.1
+    # Longest time in s between a slip message and its wheel's latest W/velocity (by header stamps;
+    #   by arrival time when a stamp is zero); with an older one the parameter speed is used and
+    #   the slip counts as stale_velocity; allowed: [0, inf]
+    velocity_timeout: 0.5
+    # Most slip messages answered by one model call. Slips of different wheels wait until the batch
+    #   holds batch_size (or one per wheel), a wheel sends its next slip, a parameter changes, or 1
+    #   ms has passed since the first. 1 answers each slip at once; the number of wheels answers a
+    #   whole estimator cycle with one call (least CPU, longest wait for the first wheel); allowed:
+    #   [1, 1000]
+    batch_size: 2
+    # QoS reliability of the input subscriptions (read-only). best_effort with input_depth 5 is the
+    #   sensor-data profile and matches reliable and best-effort publishers; allowed: one of
+    #   best_effort, reliable
+    input_reliability: best_effort
+    # QoS history depth (keep last) of each input subscription, messages (read-only); allowed: [1,
+    #   100000]
+    input_depth: 5
+    # QoS reliability of the W/force publishers (read-only); allowed: one of reliable, best_effort
+    output_reliability: reliable
+    # QoS history depth (keep last) of each output publisher, messages (read-only); allowed: [1,
+    #   100000]
+    output_depth: 10
+    front_left:
+      # frame_id of the front_left/force outputs (a non-empty string)
+      frame_id: front_left
+    front_right:
+      # frame_id of the front_right/force outputs (a non-empty string)
+      frame_id: front_right
+    rear_left:
+      # frame_id of the rear_left/force outputs (a non-empty string)
+      frame_id: rear_left
+    rear_right:
+      # frame_id of the rear_right/force outputs (a non-empty string)
+      frame_id: rear_right
+    magic_formula:
+      # magic_formula: Coefficient source: bakker1987 (load-dependent table) or fixed (the b*, c*,
+      #   d*, e*, sh*, sv* parameters); allowed: one of bakker1987, fixed
+      coefficients: bakker1987
+      # magic_formula: Road friction scale: multiplies every peak D, keeps the slip stiffness;
+      #   unit: dimensionless; allowed: (0, 3]
+      friction_scale: 1.0
+      # magic_formula: fixed set: stiffness factor B of Fx(kappa), per unit slip ratio; unit: per
+      #   unit slip ratio; allowed: (0, inf]
+      bx: 18.433687525905302
+      # magic_formula: fixed set: shape factor C of Fx(kappa); unit: dimensionless; allowed: (0, 4]
+      cx: 1.65
+      # magic_formula: fixed set: peak factor D of Fx(kappa), N; unit: N; allowed: [0, inf]
+      dx: 4235.2
+      # magic_formula: fixed set: curvature factor E of Fx(kappa) (E <= 1); unit: dimensionless;
+      #   allowed: [-inf, 1]
+      ex: 0.614
+      # magic_formula: fixed set: horizontal shift Sh of Fx(kappa), 1; unit: 1; allowed: [-inf,
+      #   inf]
+      shx: 0.0
+      # magic_formula: fixed set: vertical shift Sv of Fx(kappa), N; unit: N; allowed: [-inf, inf]
+      svx: 0.0
+      # magic_formula: fixed set: stiffness factor B of -Fy(alpha), 1/rad; unit: 1/rad; allowed:
+      #   (0, inf]
+      by: 12.269243877189767
+      # magic_formula: fixed set: shape factor C of -Fy(alpha); unit: dimensionless; allowed: (0,
+      #   4]
+      cy: 1.3
+      # magic_formula: fixed set: peak factor D of -Fy(alpha), N; unit: N; allowed: [0, inf]
+      dy: 3690.4
+      # magic_formula: fixed set: curvature factor E of -Fy(alpha) (E <= 1); unit: dimensionless;
+      #   allowed: [-inf, 1]
+      ey: -0.709
+      # magic_formula: fixed set: horizontal shift Sh of -Fy(alpha), rad; unit: rad; allowed:
+      #   [-inf, inf]
+      shy: 0.0
+      # magic_formula: fixed set: vertical shift Sv of -Fy(alpha), N; unit: N; allowed: [-inf, inf]
+      svy: 0.0
+      # magic_formula: fixed set: stiffness factor B of Mz(alpha), 1/rad; unit: 1/rad; allowed: (0,
+      #   inf]
+      bz: 11.881927067517562
+      # magic_formula: fixed set: shape factor C of Mz(alpha); unit: dimensionless; allowed: (0, 4]
+      cz: 2.4
+      # magic_formula: fixed set: peak factor D of Mz(alpha), N*m; unit: N*m; allowed: [0, inf]
+      dz: 52.64
+      # magic_formula: fixed set: curvature factor E of Mz(alpha) (E <= 1); unit: dimensionless;
+      #   allowed: [-inf, 1]
+      ez: -2.588
+      # magic_formula: fixed set: horizontal shift Sh of Mz(alpha), rad; unit: rad; allowed: [-inf,
+      #   inf]
+      shz: 0.0
+      # magic_formula: fixed set: vertical shift Sv of Mz(alpha), N*m; unit: N*m; allowed: [-inf,
+      #   inf]
+      svz: 0.0
+    dugoff:
+      # dugoff: Longitudinal slip stiffness Ca (force per unit slip ratio), N; unit: N; allowed:
+      #   (0, inf]
+      longitudinal_stiffness: 80000.0
+      # dugoff: Cornering stiffness Cb, N/rad; unit: N/rad; allowed: (0, inf]
+      cornering_stiffness: 26000.0
+      # dugoff: Peak road friction coefficient at zero sliding speed; unit: dimensionless; allowed:
+      #   (0, 3]
+      mu0: 0.83
+      # dugoff: Friction reduction factor As: mu = mu0 * (1 - As * Vs), s/m; unit: s/m; allowed:
+      #   [0, 1]
+      friction_reduction: 0.0115
+    modified_dugoff:
+      # modified_dugoff: Longitudinal slip stiffness Ca (force per unit slip ratio), N; unit: N;
+      #   allowed: (0, inf]
+      longitudinal_stiffness: 80000.0
+      # modified_dugoff: Cornering stiffness Cb, N/rad; unit: N/rad; allowed: (0, inf]
+      cornering_stiffness: 26000.0
+      # modified_dugoff: Peak road friction coefficient at zero sliding speed; unit: dimensionless;
+      #   allowed: (0, 3]
+      mu0: 0.83
+      # modified_dugoff: Friction reduction factor As: mu = mu0 * (1 - As * Vs), s/m; unit: s/m;
+      #   allowed: [0, 1]
+      friction_reduction: 0.0115
+      # modified_dugoff: g_x: constant part of the kappa^2 coefficient; unit: dimensionless;
+      #   allowed: [-inf, inf]
+      gx_quadratic: 1.15
+      # modified_dugoff: g_x: mu part of the kappa^2 coefficient; unit: dimensionless; allowed:
+      #   [-inf, inf]
+      gx_quadratic_mu: 0.75
+      # modified_dugoff: g_x: constant part of the |kappa| coefficient; unit: dimensionless;
+      #   allowed: [-inf, inf]
+      gx_linear: 1.63
+      # modified_dugoff: g_x: mu part of the |kappa| coefficient; unit: dimensionless; allowed:
+      #   [-inf, inf]
+      gx_linear_mu: 0.75
+      # modified_dugoff: g_x: value at zero slip (stiffness factor); unit: dimensionless; allowed:
+      #   [0, inf]
+      gx_constant: 1.5
+      # modified_dugoff: g_y: |tan(alpha)| coefficient is (mu - gy_linear); unit: dimensionless;
+      #   allowed: [-inf, inf]
+      gy_linear: 1.6
+      # modified_dugoff: g_y: value at zero slip angle (stiffness factor); unit: dimensionless;
+      #   allowed: [0, inf]
+      gy_constant: 1.5
+    mf61:
+      # mf61: Tyre property file (.tir, FITTYP 61 or 62): the name of a shipped file
+      #   (car_205_60R15.tir, van_185_80R14.tir) or a path; allowed: a string
+      tir_file: car_205_60R15.tir
+      # mf61: Inflation pressure, Pa; 0 uses the INFLPRES of the file. Must lie in its [PRESMIN,
+      #   PRESMAX]; unit: Pa; allowed: [0, 1e+08]
+      pressure: 0.0
+      # mf61: Road friction scale: multiplies LMUX and LMUY of the file (peak friction), keeps the
+      #   slip stiffness; unit: dimensionless; allowed: (0, 3]
+      friction_scale: 1.0
+      # mf61: Side the tyre is mounted on: file (as measured, TYRESIDE), left or right; a side
+      #   other than TYRESIDE mirrors the tyre; allowed: one of file, left, right
+      tyre_side: file

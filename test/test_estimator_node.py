@@ -1,0 +1,241 @@
+"""
+tire_slip_estimator in this process, fed the standard topics by a second node over DDS.
+
+The expected outputs are the offline tool's (its functions on the same messages written as
+a bag): equal to the last bit, whatever order the three topics of one stamp arrive in.
+"""
+
+import itertools
+
+from bag_test_utils import write_messages
+from diagnostic_msgs.msg import DiagnosticStatus
+from geometry_msgs.msg import TwistStamped, Vector3Stamped, WrenchStamped
+from nav_msgs.msg import Odometry
+from node_test_utils import NS, Probe, ros_context, spin_for, spin_until
+import pytest
+from rclpy.executors import SingleThreadedExecutor
+from rclpy.node import Node
+from rclpy.parameter import Parameter
+from rclpy.qos import QoSProfile, ReliabilityPolicy
+from sensor_msgs.msg import Imu, JointState
+from tire_force_node.bag import estimate as offline
+from tire_force_node.bag.store import BagReader, serialize
+from tire_force_node.estimation import build_config
+from tire_force_node.node.slip_estimator import SlipEstimator
+import vehicle_bag_utils as drive
+from visualization_msgs.msg import MarkerArray
+
+pytestmark = pytest.mark.ros
+RELIABLE = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE)
+# Each test's stamps come later than the last one's: the node keeps about a second of
+# samples behind the newest, so older stamps would find them gone.
+_STARTS = itertools.count(10 * NS, 10 * NS)
+KINDS = (('load', WrenchStamped), ('velocity', TwistStamped), ('slip', Vector3Stamped))
+
+
+def next_start():
+    return next(_STARTS)
+
+
+class Feeder:
+    """Publishes the three topics (raw CDR of rosbags messages) and records the outputs."""
+
+    def __init__(self, executor, context):
+        self.node = Node('feeder', context=context)
+        executor.add_node(self.node)
+        self.executor = executor
+        self.publishers = {topic: self.node.create_publisher(cls, topic.lstrip('/'), RELIABLE)
+                           for topic, cls in (('/joint_states', JointState), ('/imu', Imu),
+                                              ('/odom', Odometry))}
+        self.outputs = {}
+        self._subs = []
+        for wheel in drive.WHEELS:
+            for kind, cls in KINDS:
+                received = self.outputs[(wheel, kind)] = []
+                self._subs.append(self.node.create_subscription(
+                    cls, f'{wheel}/{kind}', received.append, RELIABLE))
+        self.markers = []
+        self.node.create_subscription(MarkerArray, 'markers', self.markers.append, 10)
+
+    def connected(self):
+        return all(p.get_subscription_count() > 0 for p in self.publishers.values()) and \
+            all(s.get_publisher_count() > 0 for s in self._subs)
+
+    def send(self, node, messages, order=('/joint_states', '/odom', '/imu')):
+        """
+        Publish bag messages stamp by stamp, each stamp's topics in ``order``.
+
+        Each stamp's messages go out together; the next stamp once ``node`` has taken them
+        (its best-effort input queues must not overflow).
+        """
+        rank = {topic: i for i, topic in enumerate(order)}
+        taken = node.counters
+        start = taken.joint_states + taken.imu + taken.odom
+        sent = 0
+        ordered = sorted(messages, key=lambda m: (m[2], rank[m[0]]))
+        for i, (topic, _, stamp, message) in enumerate(ordered):
+            self.publishers[topic].publish(serialize(message))
+            sent += 1
+            if i + 1 == len(ordered) or ordered[i + 1][2] != stamp:
+                assert spin_until(self.executor, lambda: taken.joint_states + taken.imu
+                                  + taken.odom - start >= sent, 10.0), 'inputs not taken'
+
+    def clear(self):
+        for received in self.outputs.values():
+            received.clear()
+
+    def count(self, kind='slip'):
+        return sum(len(self.outputs[(w, kind)]) for w in drive.WHEELS)
+
+
+@pytest.fixture(scope='module')
+def system():
+    with ros_context() as context:
+        executor = SingleThreadedExecutor(context=context)
+        node = SlipEstimator(context=context)
+        executor.add_node(node)
+        feeder = Feeder(executor, context)
+        probe = Probe(executor, context=context, target='/tire_slip_estimator', wheels=(),
+                      outputs=[])
+        try:
+            assert spin_until(executor, lambda: feeder.connected()
+                              and probe.set_client.service_is_ready()), 'not discovered'
+            yield node, feeder, probe
+        finally:
+            for other in (feeder.node, node):
+                executor.remove_node(other)
+                other.destroy_node()
+            probe.destroy()
+            executor.shutdown()
+
+
+def offline_outputs(tmp_path, messages, config):
+    """Return {(wheel, kind): [(stamp, values)]} as tire_force_estimate computes them."""
+    bag = write_messages(tmp_path / 'bag', 'sqlite3', messages)
+    with BagReader(bag) as reader:
+        joints, imu, odom = offline.read_inputs(
+            reader, {'joint_states': '/joint_states', 'imu': '/imu', 'odom': '/odom'}, config)
+    chosen, result, usable = offline.estimate_all(config, joints, imu, odom, offline.Summary())
+    expected = {}
+    for row, index in enumerate(chosen):
+        stamp = joints.stream.stamps[index]
+        for w, wheel in enumerate(config.wheels):
+            if usable[row, w]:
+                expected.setdefault((wheel, 'slip'), []).append((stamp, (
+                    result.slip_ratio[row, w], result.slip_angle[row, w],
+                    result.camber[row, w])))
+                expected.setdefault((wheel, 'load'), []).append(
+                    (stamp, (result.normal_load[row, w],)))
+                expected.setdefault((wheel, 'velocity'), []).append(
+                    (stamp, (result.speed[row, w],)))
+    return expected
+
+
+def live_values(msg, kind):
+    stamp = msg.header.stamp.sec * NS + msg.header.stamp.nanosec
+    if kind == 'slip':
+        return stamp, (msg.vector.x, msg.vector.y, msg.vector.z)
+    if kind == 'load':
+        return stamp, (msg.wrench.force.z,)
+    return stamp, (msg.twist.linear.x,)
+
+
+@pytest.mark.parametrize('order', [('/joint_states', '/odom', '/imu'),
+                                   ('/imu', '/odom', '/joint_states')])
+def test_outputs_equal_the_offline_path_bit_for_bit(system, tmp_path, order):
+    node, feeder, _ = system
+    feeder.clear()
+    messages = drive.drive_messages(duration=1.5, start_ns=next_start())
+    feeder.send(node, messages, order)
+    expected = offline_outputs(tmp_path, messages, node.config)
+    # The last stamp waits max_wait for odometry after it, then is held as offline.
+    assert spin_until(feeder.executor, lambda: feeder.count() >= 4 * 150, 20.0)
+    spin_for(feeder.executor, 0.1)
+    for key, values in expected.items():
+        got = [live_values(msg, key[1]) for msg in feeder.outputs[key]]
+        assert got == values, key
+        assert all(msg.header.frame_id == key[0] for msg in feeder.outputs[key])
+
+
+def test_stale_odometry_and_missing_joints_are_counted_and_diagnosed(system):
+    node, feeder, probe = system
+    feeder.clear()
+    before = node.counters.snapshot()
+    messages = drive.drive_messages(duration=1.0, skip_odom=[(0.3, 0.6)], missing=[5],
+                                    start_ns=next_start())
+    feeder.send(node, messages)
+    assert spin_until(feeder.executor, lambda: len(feeder.outputs[('front_left', 'slip')])
+                      >= 79, 20.0)
+    spin_for(feeder.executor, 0.1)
+    counters = node.counters
+    assert counters.stale_odom - before.stale_odom == 21
+    assert counters.missing_joints - before.missing_joints == 1
+    assert len(feeder.outputs[('front_left', 'slip')]) == 79
+    assert len(feeder.outputs[('front_right', 'slip')]) == 78
+    probe.diagnostics.clear()
+    assert spin_until(feeder.executor, lambda: probe.diagnostics, 5.0)
+    (status,) = probe.diagnostics[-1].status
+    assert status.level in (DiagnosticStatus.WARN, DiagnosticStatus.ERROR)
+    values = {kv.key: kv.value for kv in status.values}
+    assert int(values['stale_odom']) == counters.stale_odom
+    assert 'front_right_wheel_joint' in counters.last_problem or \
+        'odom' in counters.last_problem
+
+
+def test_unstamped_messages_are_rejected_not_used(system):
+    node, feeder, _ = system
+    before = node.counters.rejected
+    messages = drive.drive_messages(duration=0.02, start_ns=next_start())
+    topic, _, _, msg = messages[0]
+    msg.header.stamp.sec = msg.header.stamp.nanosec = 0
+    feeder.publishers[topic].publish(serialize(msg))
+    assert spin_until(feeder.executor, lambda: node.counters.rejected > before, 5.0)
+    assert 'header stamp is zero' in node.counters.last_problem
+
+
+def test_geometry_changes_atomically_and_bad_sets_keep_the_old_config(system):
+    node, _, probe = system
+    old = node.config
+    (result,) = probe.set_parameters(vehicle__cg_to_front_axle=3.5)
+    assert not result.successful and 'behind the rear axle' in result.reason
+    assert node.config is old
+    result = probe.set_atomically(vehicle__mass=1200.0, vehicle__cg_to_front_axle=1.35,
+                                  vehicle__front_roll_share=0.5)
+    assert result.successful, result.reason
+    assert node.config['vehicle.mass'] == 1200.0 and node.config.x[2] == pytest.approx(-1.35)
+    (result,) = probe.set_parameters(wheels=['a', 'b', 'c', 'd'])
+    assert not result.successful
+    result = probe.set_atomically(vehicle__mass=1600.0, vehicle__cg_to_front_axle=1.2,
+                                  vehicle__front_roll_share=1.2 / 2.7)
+    assert result.successful
+    assert node.config.values == build_config({}).values
+
+
+def test_force_arrows_at_the_contact_points():
+    with ros_context() as context:
+        executor = SingleThreadedExecutor(context=context)
+        node = SlipEstimator(context=context, namespace='/arrows', parameter_overrides=[
+            Parameter('publish_markers', value=True), Parameter('marker_rate', value=50.0)])
+        executor.add_node(node)
+        feeder = Node('forces', namespace='/arrows', context=context)
+        executor.add_node(feeder)
+        markers = []
+        feeder.create_subscription(MarkerArray, 'markers', markers.append, 10)
+        force = feeder.create_publisher(WrenchStamped, 'front_left/force', RELIABLE)
+        try:
+            assert spin_until(executor, lambda: force.get_subscription_count() > 0)
+            msg = WrenchStamped()
+            msg.wrench.force.x, msg.wrench.force.y = 1000.0, -2000.0
+            force.publish(msg)
+            assert spin_until(executor, lambda: markers and markers[-1].markers, 10.0)
+            (arrow,) = markers[-1].markers
+            assert arrow.header.frame_id == 'base_link' and arrow.ns == 'tire_forces'
+            start, end = arrow.points
+            # No joint_states yet: steering 0; 0.2 mm/N: (0.2, -0.4) m from (1.2, 0.8).
+            assert (start.x, start.y, start.z) == (1.2, 0.8, 0.0)
+            assert (end.x, end.y) == pytest.approx((1.4, 0.4))
+        finally:
+            for other in (feeder, node):
+                executor.remove_node(other)
+                other.destroy_node()
+            executor.shutdown()

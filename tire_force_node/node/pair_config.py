@@ -1,0 +1,88 @@
+r"""
+Render ``config/vehicle_pair.yaml`` and ``docs/estimator_parameters.md`` from the specs.
+
+The pair's params YAML holds a section for each node of ``launch/vehicle_pair.launch.py``:
+``tire_slip_estimator`` (every estimator parameter at the demo car's values, from
+:mod:`tire_force_node.estimation.parameters`) and ``tire_force_node`` (every force-node
+parameter at its default, as in ``config/tire_force_node.yaml``), plus ``use_sim_time`` for
+both under ``/**``. ``tire_force_estimate --params-file`` reads the same file. Regenerate::
+
+    python -m tire_force_node.node.pair_config config/vehicle_pair.yaml \
+        --markdown docs/estimator_parameters.md
+"""
+
+from __future__ import annotations
+
+import argparse
+from typing import Any, List, Optional, Sequence, Tuple
+
+from rcl_interfaces.msg import ParameterDescriptor
+from tire_force_node.common.atomic_write import write_text
+from tire_force_node.estimation.parameters import default_value, DEFAULT_WHEELS, specs_for
+from tire_force_node.estimation.params_file import NODE_NAME as ESTIMATOR
+from tire_force_node.node.config_file import markdown_table, section, USE_SIM_TIME
+from tire_force_node.node.estimator_parameters import descriptor
+from tire_force_node.node.force_node import NODE_NAME as FORCE_NODE
+from tire_force_node.node.parameters import ParameterTable
+
+REGENERATE = ('python -m tire_force_node.node.pair_config config/vehicle_pair.yaml '
+              '--markdown docs/estimator_parameters.md')
+HEADER = f"""\
+# Parameters of the pair tire_slip_estimator + tire_force_node (launch/vehicle_pair.launch.py),
+# each with its meaning, unit and range; the estimator at the demo car's values.
+# Generated from the parameter specs by
+#   {REGENERATE}
+# Start the pair with it:
+#   ros2 launch tire_force_node vehicle_pair.launch.py params_file:=config/vehicle_pair.yaml
+# Offline, the same file:
+#   tire_force_estimate IN OUT --params-file config/vehicle_pair.yaml
+# Floating-point values need a decimal point (1.0, not 1): ROS parameters are typed."""
+
+
+def estimator_entries(wheels: Sequence[str] = DEFAULT_WHEELS
+                      ) -> List[Tuple[str, Any, ParameterDescriptor]]:
+    """Return (name, default, descriptor) of every estimator parameter, in spec order."""
+    values: dict = {}
+    entries = []
+    for name, spec in specs_for(wheels).items():
+        value = values[name] = default_value(spec, values)
+        entries.append((name, value, descriptor(spec)))
+    return entries
+
+
+def render(wheels: Sequence[str] = DEFAULT_WHEELS) -> str:
+    """Return the YAML text of the pair's parameters for ``wheels``."""
+    force = list(ParameterTable(wheels).declarations())
+    lines = [HEADER, *section('/**', [USE_SIM_TIME]),
+             *section(ESTIMATOR, estimator_entries(wheels)), *section(FORCE_NODE, force)]
+    return '\n'.join(lines) + '\n'
+
+
+def render_markdown(wheels: Sequence[str] = DEFAULT_WHEELS) -> str:
+    """Return the Markdown reference table of the estimator's parameters."""
+    lines = ['# tire_slip_estimator parameters', '',
+             f'Generated from the parameter specs by `{REGENERATE}`; a test fails when this',
+             'page or `config/vehicle_pair.yaml` is stale. The node and `tire_force_estimate`',
+             'read the same names; the node-only settings (`max_wait`, `*marker*`) do not',
+             'apply offline. Wheel parameters are shown for the default wheels; defaults are',
+             "the demo car's.", '', *markdown_table(estimator_entries(wheels))]
+    return '\n'.join(lines) + '\n'
+
+
+def main(argv: Optional[Sequence[str]] = None) -> int:
+    """Write the pair's params YAML (and the Markdown table) to the paths given."""
+    parser = argparse.ArgumentParser(description=__doc__.strip().splitlines()[0])
+    parser.add_argument('output', help='path of the YAML file to write')
+    parser.add_argument('--markdown', metavar='PATH',
+                        help='also write the Markdown parameter reference to PATH')
+    args = parser.parse_args(argv)
+    write_text(args.output, render())
+    print(f'wrote {args.output}')
+    if args.markdown:
+        write_text(args.markdown, render_markdown())
+        print(f'wrote {args.markdown}')
+    return 0
+
+
+if __name__ == '__main__':
+    raise SystemExit(main())

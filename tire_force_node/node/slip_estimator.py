@@ -1,0 +1,398 @@
+"""
+The slip estimator node: a car's standard topics in, the force node's per-wheel inputs out.
+
+Subscribes (relative names, remappable) ``joint_states`` (sensor_msgs/JointState),
+``imu`` (sensor_msgs/Imu) and ``odom`` (nav_msgs/Odometry), and publishes for each wheel W
+of ``wheels`` ``W/load``, ``W/velocity`` and ``W/slip``, in that order, stamped with the
+joint_states stamp: exactly the inputs ``tire_force_node`` takes.
+
+Inputs are aligned by header stamp, not by arrival
+(:class:`tire_force_node.estimation.alignment.LiveAligner`): a joint_states message waits
+until the IMU and the odometry each have a sample at or after its stamp, or ``max_wait``
+on the steady clock, and then takes the sample of its stamp or the interpolation between
+the two around it; the estimate is :func:`tire_force_node.estimation.estimate` on that one
+row. Both are the offline tool's code, so for a stack that stamps its three topics alike
+the outputs equal ``tire_force_estimate``'s. Stale IMU or odometry means no output for that
+message; that, missing joints and rejected messages are counted and reported on
+``/diagnostics`` (:mod:`tire_force_node.node.estimator_diagnostics`).
+
+Parameters follow the force node's pattern: a set is validated as a whole in the on-set
+callback (:func:`tire_force_node.estimation.build_config`), which prepares the new immutable
+config; the post-set callback swaps it in. A message uses the config of its arrival. With
+``publish_markers`` the node also draws the force node's ``W/force`` as arrows
+(:mod:`tire_force_node.node.force_markers`).
+"""
+
+from __future__ import annotations
+
+import argparse
+from collections import OrderedDict
+from functools import partial
+import os
+import signal
+import sys
+import time
+from typing import Any, Dict, List, Optional, Sequence, Tuple
+
+from builtin_interfaces.msg import Time
+from diagnostic_msgs.msg import DiagnosticArray
+from geometry_msgs.msg import (Twist, TwistStamped, Vector3, Vector3Stamped, Wrench,
+                               WrenchStamped)
+from nav_msgs.msg import Odometry
+from rcl_interfaces.msg import SetParametersResult
+import rclpy
+from rclpy.clock import Clock, ClockType
+from rclpy.exceptions import ParameterException
+from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
+from rclpy.node import Node
+from rclpy.parameter import Parameter
+from rclpy.qos import QoSProfile, ReliabilityPolicy
+from rclpy.signals import SignalHandlerOptions
+from sensor_msgs.msg import Imu, JointState
+from std_msgs.msg import Header
+from tire_force_node.estimation import build_config, estimate, EstimatorConfig
+from tire_force_node.estimation.alignment import (HELD, LiveAligner, Released, SampleBuffer,
+                                                  STALE)
+from tire_force_node.estimation.estimator import aligned_inputs
+from tire_force_node.estimation.joints import JointReader, WheelJoints
+from tire_force_node.estimation.parameters import (check_wheels, default_value, GLOBALS,
+                                                   specs_for)
+from tire_force_node.messages import conversion, vehicle
+from tire_force_node.node import arguments
+from tire_force_node.node.config_file import scalar
+from tire_force_node.node.diagnostics import Throttle
+from tire_force_node.node.estimator_diagnostics import EstimatorCounters, status
+from tire_force_node.node.estimator_parameters import descriptor
+from tire_force_node.node.force_markers import arrows
+from tire_force_node.node.force_node import qos_profile, run
+from visualization_msgs.msg import MarkerArray
+
+NODE_NAME = 'tire_slip_estimator'
+DIAGNOSTICS_PERIOD_S = 1.0
+LOG_THROTTLE_S = 5.0
+#: Input history: a second of 200 Hz IMU would not fit 5; a busy executor must not drop.
+INPUT_DEPTH = 100
+OUTPUT_QOS = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE)
+#: Shortest wait timer, s (a deadline already passed fires at once, not in a busy loop).
+MIN_WAIT_S = 0.0002
+#: How many cycles' steering angles the force arrows can look up by stamp.
+STEERING_KEPT = 200
+#: The rclpy message classes for tire_force_node.messages.conversion.
+MESSAGES = conversion.MessageClasses(
+    time=Time, header=Header, vector3=Vector3, wrench=Wrench, wrench_stamped=WrenchStamped,
+    vector3_stamped=Vector3Stamped, twist=Twist, twist_stamped=TwistStamped)
+
+
+def _ns(seconds: float) -> int:
+    return int(round(seconds * conversion.NS_PER_S))
+
+
+class SlipEstimator(Node):
+    """Estimate per-wheel slip, load and speed from joint_states, imu and odom."""
+
+    def __init__(self, node_name: str = NODE_NAME, **kwargs: Any) -> None:
+        """
+        Declare the parameters and create the topics.
+
+        Raises ``ValueError`` or an rclpy ``ParameterException`` naming the parameter when
+        a value given at start (params file, ``-p``) is invalid.
+        """
+        super().__init__(node_name, **kwargs)
+        self._declaring = True
+        self._prepared: Optional[Tuple[Dict[str, Any], EstimatorConfig]] = None
+        self.add_on_set_parameters_callback(self._validate_parameters)
+        self.add_post_set_parameters_callback(self._apply_parameters)
+        wheels = check_wheels(self.declare_parameter(
+            'wheels', GLOBALS['wheels'].default, descriptor(GLOBALS['wheels'])).value)
+        self._specs = specs_for(wheels)
+        values: Dict[str, Any] = {'wheels': wheels}
+        for name, spec in self._specs.items():
+            if name != 'wheels':
+                values[name] = self.declare_parameter(name, default_value(spec, values),
+                                                      descriptor(spec)).value
+        self._config = build_config(values)
+        self._declaring = False
+        for name in sorted(self._parameter_overrides):
+            if not self.has_parameter(name):
+                self.get_logger().warning(f'parameter override {name!r} matches no parameter '
+                                          'of this node: ignored')
+        config = self._config
+        self._reader = JointReader(config)
+        self._aligner: LiveAligner = LiveAligner(
+            SampleBuffer(_ns(config['imu_timeout']), len(vehicle.IMU_FIELDS)),
+            SampleBuffer(_ns(config['odom_timeout']), len(vehicle.ODOM_FIELDS)),
+            config['max_wait'])
+        self.counters = EstimatorCounters(airborne=dict.fromkeys(wheels, 0))
+        self._reported = self.counters.snapshot()
+        self._throttle = Throttle(LOG_THROTTLE_S)
+        self._outputs = {wheel: [(kind, self.create_publisher(msg_type, f'{wheel}/{kind}',
+                                                              OUTPUT_QOS))
+                                 for kind, msg_type in (('load', WrenchStamped),
+                                                        ('velocity', TwistStamped),
+                                                        ('slip', Vector3Stamped))]
+                         for wheel in wheels}
+        inputs = qos_profile('best_effort', INPUT_DEPTH)
+        self.create_subscription(Imu, 'imu', self._on_imu, inputs)
+        self.create_subscription(Odometry, 'odom', self._on_odom, inputs)
+        self.create_subscription(JointState, 'joint_states', self._on_joint_states, inputs)
+        self._steady = Clock(clock_type=ClockType.STEADY_TIME)
+        self._wait_timer = self.create_timer(1.0, self._on_wait_timer, clock=self._steady,
+                                             autostart=False)
+        self._diagnostics = self.create_publisher(DiagnosticArray, '/diagnostics', 10)
+        self._reported_at = self.get_clock().now().nanoseconds
+        self.create_timer(DIAGNOSTICS_PERIOD_S, self._publish_diagnostics)
+        self._forces: List[Optional[Tuple[float, float]]] = [None] * len(wheels)
+        self._force_stamps: List[int] = [0] * len(wheels)
+        self._steering: 'OrderedDict[int, Any]' = OrderedDict()
+        if config['publish_markers']:
+            self._markers = self.create_publisher(MarkerArray, 'markers', 10)
+            for index, wheel in enumerate(wheels):
+                self.create_subscription(WrenchStamped, f'{wheel}/force',
+                                         partial(self._on_force, index), OUTPUT_QOS)
+            self.create_timer(1.0 / config['marker_rate'], self._publish_markers)
+        self.get_logger().info(f'wheels {", ".join(wheels)}; waiting for joint_states, imu '
+                               'and odom')
+
+    @property
+    def config(self) -> EstimatorConfig:
+        """Return the parameter set messages are estimated with now."""
+        return self._config
+
+    # Parameters -------------------------------------------------------------------------
+
+    def _validate_parameters(self, parameters: List[Parameter]) -> SetParametersResult:
+        """On-set callback: check a set as a whole and prepare its config."""
+        try:
+            if self._declaring:
+                for parameter in parameters:
+                    spec = GLOBALS['wheels'] if parameter.name == 'wheels' else \
+                        getattr(self, '_specs', {}).get(parameter.name)
+                    if spec is not None:
+                        spec.check(parameter.value)
+                return SetParametersResult(successful=True)
+            changes = {p.name: p.value for p in parameters if p.name in self._specs}
+            if changes:
+                self._prepared = (changes, build_config({**self._config.values, **changes}))
+            return SetParametersResult(successful=True)
+        except ValueError as error:
+            return SetParametersResult(successful=False, reason=str(error))
+
+    def _apply_parameters(self, parameters: List[Parameter]) -> None:
+        """Post-set callback: the set was accepted; swap in the config built for it."""
+        if self._declaring:
+            return
+        changes = {p.name: p.value for p in parameters if p.name in self._specs}
+        if not changes:
+            return
+        prepared, self._prepared = self._prepared, None
+        if prepared is None or prepared[0] != changes:
+            prepared = (changes, build_config({**self._config.values, **changes}))
+        config = self._config = prepared[1]
+        self._reader = JointReader(config)
+        self._aligner.imu.timeout_ns = _ns(config['imu_timeout'])
+        self._aligner.odom.timeout_ns = _ns(config['odom_timeout'])
+        self._aligner.max_wait_s = config['max_wait']
+
+    # Inputs -----------------------------------------------------------------------------
+
+    def _problem(self, counter: str, text: str) -> None:
+        """Count a problem under ``counter`` and log it, throttled."""
+        setattr(self.counters, counter, getattr(self.counters, counter) + 1)
+        self.counters.last_problem = text
+        log, suppressed = self._throttle.ready(counter, time.monotonic())
+        if log:
+            more = f' ({suppressed} more since the last report)' if suppressed else ''
+            self.get_logger().warning(text + more)
+
+    def _on_sensor(self, topic: str, buffer: SampleBuffer, read: Any, msg: Any) -> None:
+        setattr(self.counters, topic, getattr(self.counters, topic) + 1)
+        try:
+            stamp, row = read(msg)
+        except conversion.InputError as error:
+            self._problem('rejected', f'{topic} rejected: {error}')
+            return
+        buffer.add(stamp, row)
+        self._release()
+
+    def _on_imu(self, msg: Imu) -> None:
+        self._on_sensor('imu', self._aligner.imu, vehicle.imu_from_msg, msg)
+
+    def _on_odom(self, msg: Odometry) -> None:
+        self._on_sensor('odom', self._aligner.odom, vehicle.odom_from_msg, msg)
+
+    def _on_joint_states(self, msg: JointState) -> None:
+        self.counters.joint_states += 1
+        try:
+            stamp, names, velocity, position = vehicle.joint_state_from_msg(msg)
+        except conversion.InputError as error:
+            self._problem('rejected', f'joint_states rejected: {error}')
+            return
+        joints = self._reader.read(names, velocity, position)
+        self._aligner.push(stamp, self._now_s(), (self._config, joints))
+        self._release()
+
+    def _now_s(self) -> float:
+        return self._steady.now().nanoseconds / conversion.NS_PER_S
+
+    def _on_wait_timer(self) -> None:
+        self._wait_timer.cancel()
+        self._release()
+
+    def _release(self) -> None:
+        """Answer every joint_states message that is decided; time the next one's wait."""
+        now = self._now_s()
+        for item in self._aligner.release(now):
+            self._answer(item)
+        deadline = self._aligner.next_deadline()
+        if deadline is not None:
+            self._wait_timer.timer_period_ns = _ns(max(deadline - now, MIN_WAIT_S))
+            self._wait_timer.reset()
+
+    def _answer(self, item: Released) -> None:
+        config, joints = item.payload
+        at = _stamp_text(item.stamp_ns)
+        if item.waited_out:
+            self._problem('waited_out', f'joint_states at {at} waited max_wait '
+                          f'{config["max_wait"]:g} s for IMU and odometry at or after its stamp')
+        stale = [name for name, outcome in (('imu', item.imu_outcome),
+                                            ('odom', item.odom_outcome)) if outcome == STALE]
+        for name in stale:
+            self._problem(f'stale_{name}', f'joint_states at {at}: no {name} within '
+                          f'{name}_timeout {config[name + "_timeout"]:g} s: no output')
+        if stale:
+            return
+        if HELD in (item.imu_outcome, item.odom_outcome):
+            self.counters.held += 1
+        if joints.missing:
+            self._problem('missing_joints', f'joint_states at {at}: missing '
+                          f'{", ".join(joints.missing)}: no output for its wheel')
+        self._publish(config, item, joints)
+
+    def _publish(self, config: EstimatorConfig, item: Released, joints: WheelJoints) -> None:
+        result = estimate(config, aligned_inputs(config, joints.velocity[None],
+                                                 joints.steering[None], item.imu[None],
+                                                 item.odom[None]))
+        stamp = item.stamp_ns
+        for w, wheel in enumerate(config.wheels):
+            if not joints.usable[w]:
+                continue
+            if result.airborne[0, w]:
+                self.counters.airborne[wheel] += 1
+            messages = {
+                'load': conversion.build_load_msg(MESSAGES, stamp, wheel,
+                                                  result.normal_load[0, w]),
+                'velocity': conversion.build_speed_msg(MESSAGES, stamp, wheel,
+                                                       result.speed[0, w]),
+                'slip': conversion.build_slip_msg(MESSAGES, stamp, wheel,
+                                                  result.slip_ratio[0, w],
+                                                  result.slip_angle[0, w],
+                                                  result.camber[0, w])}
+            for kind, publisher in self._outputs[wheel]:
+                publisher.publish(messages[kind])
+        self.counters.cycles += 1
+        self._steering[stamp] = joints.steering
+        while len(self._steering) > STEERING_KEPT:
+            self._steering.popitem(last=False)
+
+    # Force arrows -------------------------------------------------------------------------
+
+    def _on_force(self, index: int, msg: WrenchStamped) -> None:
+        self._forces[index] = (msg.wrench.force.x, msg.wrench.force.y)
+        self._force_stamps[index] = conversion.stamp_ns(msg.header)
+
+    def _publish_markers(self) -> None:
+        config = self._config
+        latest = next(reversed(self._steering.values()), None)
+        steering = [float(self._steering.get(stamp, latest)[i]) if latest is not None else 0.0
+                    for i, stamp in enumerate(self._force_stamps)]
+        self._markers.publish(arrows(
+            config['marker_frame'], self.get_clock().now().to_msg(),
+            list(zip(config.x.tolist(), config.y.tolist())), self._forces, steering,
+            config['marker_scale']))
+
+    # Diagnostics --------------------------------------------------------------------------
+
+    def _publish_diagnostics(self) -> None:
+        now = self.get_clock().now()
+        period_s = (now.nanoseconds - self._reported_at) / 1e9
+        self._reported_at = now.nanoseconds
+        array = DiagnosticArray()
+        array.header.stamp = now.to_msg()
+        array.status.append(status(self.get_fully_qualified_name().lstrip('/'),
+                                   self._config.wheels, self.counters, self._reported,
+                                   period_s))
+        self._reported = self.counters.snapshot()
+        self._diagnostics.publish(array)
+
+
+def _stamp_text(stamp_ns: int) -> str:
+    sec, nanosec = conversion.stamp_fields(stamp_ns)
+    return f'stamp {sec}.{nanosec:09d}'
+
+
+DESCRIPTION = """\
+The slip estimator: a car's standard topics in, tire_force_node's per-wheel inputs out.
+
+Topics, relative to the node's namespace (remap with -r joint_states:=/my/joints):
+  in  joint_states   sensor_msgs/JointState: W.joint velocities (rad/s), W.steering_joint
+                     positions (rad)
+  in  imu            sensor_msgs/Imu: linear_acceleration = specific force (REP 145),
+                     angular_velocity.z = yaw rate
+  in  odom           nav_msgs/Odometry: twist in the child frame (vx, vy, yaw rate)
+  out W/load         geometry_msgs/WrenchStamped, wrench.force.z = normal load (N)
+  out W/velocity     geometry_msgs/TwistStamped, twist.linear.x = wheel-plane speed (m/s)
+  out W/slip         geometry_msgs/Vector3Stamped: slip ratio, slip angle (rad), camber (rad)
+  out markers        visualization_msgs/MarkerArray of W/force arrows (publish_markers)
+  out /diagnostics   diagnostic_msgs/DiagnosticArray at 1 Hz
+Outputs carry the joint_states stamp; IMU and odometry are taken at that stamp."""
+
+
+def _parser() -> argparse.ArgumentParser:
+    lines = ['Parameters (default, unit):']
+    for name, spec in specs_for().items():
+        if spec.default is not None:
+            lines.append(f'  {name} = {scalar(spec.default)}'
+                         + (f' ({spec.unit})' if spec.unit else ''))
+    result = argparse.ArgumentParser(
+        prog=NODE_NAME, add_help=False, allow_abbrev=False,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+        usage=f'{NODE_NAME} [-h] [--ros-args ROS_ARGUMENTS... [--]]',
+        description=DESCRIPTION + '\n\n' + '\n'.join(lines),
+        epilog='Every parameter with its meaning, unit and range: config/vehicle_pair.yaml '
+               'and docs/estimation.md.')
+    result.add_argument('-h', '--help', action='store_true', help='show this help and exit')
+    return result
+
+
+def main(args: Optional[Sequence[str]] = None) -> int:
+    """Run the node until SIGINT or SIGTERM; return the exit status (1: bad parameters)."""
+    argv = list(sys.argv if args is None else args)
+    code = arguments.check(argv, make_parser=_parser)
+    if code is not None:
+        return code
+    # The force node pairs each slip with the load sent before it: publish synchronously,
+    # so that W/load reaches it before W/slip (as tire_force_replay does).
+    os.environ.setdefault('RMW_FASTRTPS_PUBLICATION_MODE', 'SYNCHRONOUS')
+    try:
+        rclpy.init(args=argv, signal_handler_options=SignalHandlerOptions.NO)
+    except _rclpy.RCLError as error:
+        print(f'{NODE_NAME}: error: {arguments.ros_error_text(error)}', file=sys.stderr)
+        return 1
+    stop_requested: List[int] = []
+    previous = {sig: signal.signal(sig, lambda signum, _frame: stop_requested.append(signum))
+                for sig in (signal.SIGINT, signal.SIGTERM)}
+    node = None
+    try:
+        try:
+            node = SlipEstimator()
+        except (ValueError, ParameterException) as error:
+            rclpy.logging.get_logger(NODE_NAME).fatal(f'invalid parameters: {error}')
+            return 1
+        run(node, stop_requested)
+        return 0
+    finally:
+        if node is not None:
+            node.destroy_node()
+        rclpy.try_shutdown()
+        for sig, handler in previous.items():
+            signal.signal(sig, handler)
