@@ -28,9 +28,10 @@ demo: $(STAMP)
 	  --fix mu0,friction_reduction,gx_quadratic_mu,gx_linear_mu --baseline dugoff \
 	  --output $(OUT)/fit/modified_dugoff_paper_fit.yaml --report $(OUT)/fit/paper_fit.md \
 	  --plot $(OUT)/fit/paper_fit.png > /dev/null
-# A simulated car (its true tyre van_185_80R14.tir, which none of the compared models is given)
-# drives 25 s: accelerate, brake in a left turn, slalom; recorded as a real stack records it
-# (/joint_states, /imu, /odom with sensor noise) plus the true slip, load and forces.
+# A simulated car drives 25 s: accelerate, brake in a left turn, slalom; recorded as a real
+# stack records it (/joint_states, /imu, /odom with sensor noise) plus the true slip, load and
+# forces. Its tyre, the shipped car file with four scaling factors changed, is given to no
+# compared model.
 	$(BIN)/tire_force_make_bag $(OUT)/vehicle --scenario vehicle --overwrite
 	$(BIN)/tire_force_estimate $(OUT)/vehicle $(OUT)/estimated \
 	  --params-file config/vehicle_pair.yaml --overwrite

@@ -1,11 +1,12 @@
 """
 The estimator against the simulator's truth: the issue's accuracy bounds over the whole drive.
 
-The vehicle scenario (25 s: rest, accelerate, brake in a left turn, slalom) made noise-free,
-then ``tire_force_estimate`` with the shipped ``config/vehicle_pair.yaml``; wherever the
-estimated wheel-plane speed is at least min_speed (1 m/s): kappa within 1e-3, alpha within
-1e-3 rad and Fz within 2 % of the wheel's static load (worked out by hand). With the
-scenario's default noise, the errors appear in the comparison report.
+The vehicle scenario (25 s: rest, accelerate, brake in a left turn with a wheel locking,
+slalom) made noise-free, then ``tire_force_estimate`` with the shipped
+``config/vehicle_pair.yaml``; wherever the estimated wheel-plane speed is at least
+min_speed (1 m/s): kappa within 1e-3, alpha within 1e-3 rad and Fz within 2 % of the
+wheel's static load (worked out by hand). With the scenario's default noise, the errors
+appear in the comparison report.
 """
 
 import json
@@ -78,8 +79,8 @@ def test_the_drive_is_not_a_trivial_one(noise_free):
     kappa = np.concatenate([v['true_kappa'] for v in noise_free.values()])
     alpha = np.concatenate([v['true_alpha'] for v in noise_free.values()])
     load = np.concatenate([v['true_load'] for v in noise_free.values()])
-    assert kappa.min() < -0.1 and kappa.max() > 0.03  # past the braking peak; traction
-    assert alpha.min() < -0.04 and alpha.max() > 0.03  # both ways in the slalom
+    assert kappa.min() == -1.0 and kappa.max() > 0.03  # a wheel locked at speed; traction
+    assert alpha.min() < -0.1 and alpha.max() > 0.03  # the rear sliding; the slalom
     assert load.min() < 2000.0 and load.max() > 6000.0
 
 

@@ -10,8 +10,10 @@ import math
 
 import numpy as np
 import pytest
-from tire_force_node.bag.vehicle_sim import (Car, Controls, GRAVITY, Manoeuvre, simulate,
-                                             SLIP_SPEED_FLOOR)
+from tire_force_node.bag.vehicle_sim import (BASE_TIR_FILE, Car, Controls, GRAVITY, Manoeuvre,
+                                             scaled_tir_text, simulate, SLIP_SPEED_FLOOR,
+                                             true_tyre, TRUE_TYRE_SCALING)
+from tire_force_node.models import make_model
 
 CAR = Car()
 NO_TORQUE = np.zeros(4)
@@ -205,3 +207,19 @@ def test_the_manoeuvre_accelerates_brakes_in_a_left_turn_and_slaloms():
     steers = [m(t, 14.0).steer for t in np.arange(16.0, 20.0, 0.01)]
     assert max(steers) == pytest.approx(m.slalom_steer, rel=1e-3)
     assert min(steers) == pytest.approx(-m.slalom_steer, rel=1e-3)
+
+
+def test_the_default_true_tyre_is_the_car_file_scaled():
+    shipped = make_model('mf61', tir_file=BASE_TIR_FILE)
+    tyre = true_tyre()
+    for key, factor in TRUE_TYRE_SCALING.items():
+        assert tyre.coefficients[key] == pytest.approx(shipped.coefficients[key] * factor), key
+    assert tyre.coefficients['PDX1'] == shipped.coefficients['PDX1']
+    # Less grip than the shipped tyre: its peak Fx at 4 kN is 15 % lower (LMUX 0.85).
+    kappa = np.linspace(0.0, 0.5, 501)
+    peak = np.max(tyre.forces(kappa, 0.0, 4000.0, 20.0).fx)
+    assert peak == pytest.approx(0.85 * np.max(shipped.forces(kappa, 0.0, 4000.0, 20.0).fx),
+                                 rel=2e-3)
+    assert true_tyre(BASE_TIR_FILE).coefficients['LMUX'] == shipped.coefficients['LMUX']
+    with pytest.raises(ValueError, match='NOPE: expected once'):
+        scaled_tir_text('LMUX = 1\n', {'NOPE': 2.0})

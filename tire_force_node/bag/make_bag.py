@@ -130,9 +130,12 @@ def parse_args(argv: Optional[Sequence[str]]) -> argparse.Namespace:
                         help='paper, drive: standard deviation of the noise on measured Fx '
                         'and Fy, N (default 0); vehicle: scale of its sensor noise, 1 = the '
                         'default levels, 0 = noise-free (default 1)')
-    parser.add_argument('--tir-file', default=vehicle_sim.TRUE_TIR_FILE, metavar='FILE',
+    parser.add_argument('--tir-file', metavar='FILE',
                         help="vehicle: the simulated car's tyre, a shipped .tir name or a "
-                        "path (default %(default)s, not the compared mf61's)")
+                        f'path (default: {vehicle_sim.BASE_TIR_FILE} with its scaling factors '
+                        + ', '.join(f'{k} x{v:g}' for k, v in
+                                    vehicle_sim.TRUE_TYRE_SCALING.items())
+                        + ', a tyre no compared model is given)')
     parser.add_argument('--overwrite', action='store_true',
                         help='replace OUT if it is an existing bag')
     return parser.parse_args(argv)
@@ -147,7 +150,7 @@ def run(args: argparse.Namespace) -> int:
     noise = args.noise or 0.0
     if noise > 0 and not args.measured:
         raise ToolError('--noise applies to the measured topic: give --measured MODEL')
-    if args.tir_file != vehicle_sim.TRUE_TIR_FILE:
+    if args.tir_file is not None:
         raise ToolError("--tir-file is the vehicle scenario's tyre; for "
                         f'{args.scenario} use --measured')
     try:

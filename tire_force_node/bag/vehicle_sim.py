@@ -3,7 +3,8 @@ A four-wheel car simulated on flat ground: test and demo scaffolding for the sli
 
 Double-track body in the horizontal plane (vx, vy, yaw rate r at the centre of gravity,
 body frame x forward, y left, z up), four wheels spinning under drive, brake, tyre and
-rolling-resistance torques, the ``mf61`` tyre, Ackermann steering of the front wheels.
+rolling-resistance torques, the ``mf61`` tyre (by default a scaled copy of the shipped
+passenger-car file, :func:`true_tyre`), Ackermann steering of the front wheels.
 The normal loads are quasi-static: the static split from the CG position plus the
 longitudinal and lateral load transfer from the body's specific force (front_roll_share of
 the lateral part on the front axle), the same model the estimator assumes; they use the
@@ -27,19 +28,25 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 import math
-from typing import Callable, Dict, NamedTuple, Tuple
+from pathlib import Path
+import re
+import tempfile
+from typing import Callable, Dict, Mapping, NamedTuple, Optional, Tuple
 
 import numpy as np
-from tire_force_node.models import make_model
+from tire_force_node.models import make_model, TireModel
+from tire_force_node.models.tir_model import resolve_tir_path
 
 GRAVITY = 9.81
 #: Below this wheel-plane speed (m/s) the slips are taken over this speed instead.
 SLIP_SPEED_FLOOR = 1.0
 #: Slip-ratio step of the tyre's longitudinal slope used by the implicit wheel step.
 SLOPE_STEP = 1e-4
-#: The simulated car's tyre by default: a shipped file the compared models are not given
-#: (they use car_205_60R15.tir).
-TRUE_TIR_FILE = 'van_185_80R14.tir'
+#: The simulated car's tyre by default: the shipped passenger-car file with four of its
+#: scaling factors changed (less grip, stiffer in x, softer in y), so that no compared model
+#: is given the true tyre (mf61 takes the file as shipped, mf52 the van tyre).
+BASE_TIR_FILE = 'car_205_60R15.tir'
+TRUE_TYRE_SCALING = {'LMUX': 0.85, 'LMUY': 0.9, 'LKX': 1.25, 'LKY': 0.8}
 
 
 @dataclass(frozen=True)
@@ -62,7 +69,8 @@ class Car:
     wheel_inertia: float = 1.0           # kg m^2, each wheel about its axle
     drag_area: float = 0.65              # m^2, drag coefficient times frontal area
     air_density: float = 1.2             # kg/m^3
-    tir_file: str = TRUE_TIR_FILE
+    #: The tyre's .tir file (a shipped name or a path); None: the default true tyre.
+    tir_file: Optional[str] = None
 
     @property
     def positions(self) -> Tuple[np.ndarray, np.ndarray]:
@@ -113,6 +121,32 @@ class Car:
         return np.array([left, right, 0.0, 0.0])
 
 
+def scaled_tir_text(text: str, scaling: Mapping[str, float]) -> str:
+    """Return the .tir ``text`` with each ``KEY = value`` of ``scaling`` multiplied by it."""
+    for key, factor in scaling.items():
+        pattern = re.compile(rf'^(\s*{key}\s*=\s*)([-+0-9.eE]+)', re.M)
+        if len(pattern.findall(text)) != 1:
+            raise ValueError(f'{key}: expected once in the .tir file')
+        text = pattern.sub(lambda m: f'{m.group(1)}{float(m.group(2)) * factor:g}', text)
+    return text
+
+
+def true_tyre(tir_file: Optional[str] = None) -> TireModel:
+    """
+    Return the simulated car's ``mf61`` tyre, of ``tir_file`` or by default the true tyre.
+
+    The default: the shipped BASE_TIR_FILE scaled by TRUE_TYRE_SCALING, written to a
+    temporary file that is removed once the model has parsed it.
+    """
+    if tir_file is not None:
+        return make_model('mf61', tir_file=tir_file)
+    text = scaled_tir_text(resolve_tir_path(BASE_TIR_FILE).read_text(), TRUE_TYRE_SCALING)
+    with tempfile.TemporaryDirectory() as folder:
+        path = Path(folder) / 'true_tyre.tir'
+        path.write_text(text)
+        return make_model('mf61', tir_file=str(path))
+
+
 class Controls(NamedTuple):
     """A driver's command: steering angle (rad, + = left), per-wheel torques (N m)."""
 
@@ -160,7 +194,7 @@ def simulate(car: Car, driver: Driver, samples: int, step: float = 1e-3,
     ``step`` is the integration step, s; the car starts straight ahead at
     ``initial_speed`` m/s with its wheels rolling freely and the static loads.
     """
-    tyre = make_model('mf61', tir_file=car.tir_file)
+    tyre = true_tyre(car.tir_file)
     # Each tyre mounted as on a car: the right ones mirror the left ones (mf61's tyre_side
     # mirroring, done here on the inputs and outputs so one call serves all four wheels).
     file_side = 1.0 if tyre.coefficients.tyre_side == 'LEFT' else -1.0
@@ -255,16 +289,16 @@ class Manoeuvre:
     The demo drive (25 s): rest, accelerate, brake in a left turn, slalom.
 
     0-1 s at rest; 1-9 s full throttle (rear-wheel drive, ~2.6 m/s^2, to ~19 m/s); coast;
-    10-14.5 s a left turn (steering up to ``turn_steer``, ~3.5 m/s^2 lateral) with the
-    brakes from 11 to 13 s (65 % front, torques for ``brake_accel``; the unloaded inner
-    rear wheel slips past the tyre's peak, kappa ~ -0.14); from 15 s a slalom
-    (``slalom_steer`` at ``slalom_hz``, ~3.3 m/s^2 lateral) with the speed held at
-    ``slalom_speed`` by the throttle.
+    10-14.5 s a left turn (steering up to ``turn_steer``, 3-5 m/s^2 lateral) with the
+    brakes from 11 to 13 s (65 % front, torques for ``brake_accel``, no ABS: the unloaded
+    inner rear wheel locks, kappa = -1, for about a second and the rear slides, alpha up to
+    0.13 rad); from 15 s a slalom (``slalom_steer`` at ``slalom_hz``, ~3.3 m/s^2 lateral)
+    with the speed held at ``slalom_speed`` by the throttle.
     """
 
     car: Car = Car()
     drive_torque: float = 700.0       # N m per rear wheel while accelerating
-    turn_steer: float = 0.035         # rad
+    turn_steer: float = 0.03          # rad
     brake_accel: float = 5.5          # m/s^2 of braking in the turn
     brake_front_share: float = 0.65
     slalom_steer: float = 0.07        # rad
