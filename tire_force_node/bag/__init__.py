@@ -10,4 +10,6 @@ and ``vehicle_bag`` (the ``vehicle`` scenario: a simulated car recorded as a sta
 it), ``samples`` (inputs paired as the node pairs them), ``metrics``, ``comparison``,
 ``truth`` (estimated inputs against a simulated truth), ``report`` and ``compare`` (the
 offline comparison), ``replay`` (the only module that needs rclpy).
+May import the models, ``messages``, ``common``, the paper's definitions and, for the
+replay and the pairing rule it must follow, the node's ``wheel_inputs``.
 """
