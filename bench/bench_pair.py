@@ -1,0 +1,228 @@
+"""
+Benchmark the pair (tire_slip_estimator + tire_force_node) against the force node alone.
+
+Both targets run throughout, as the installed console scripts:
+
+* ``pair`` (namespace /bench/pair): the estimator fed ``joint_states`` (4 wheel and 2
+  steering joints), ``imu`` and ``odom`` at RATE Hz (default 100), all three with the same
+  stamp, turning them into W/slip, W/load, W/velocity for the force node beside it;
+* ``node`` (namespace /bench/node): today's force node fed W/load, W/velocity and W/slip of
+  four wheels directly at RATE Hz.
+
+A publisher process sends to one target at a time, in segments interleaved ABBA
+(pair, node, node, pair, ...), so a change of the machine's load falls on both alike. The
+stamp of every message is its send time on the system clock; this process records each
+W/force and reports per target: cycles sent and answered (all four wheels), latency from
+the publish of a cycle's first message to its last W/force (median, p99), and the CPU of
+the target's processes (user + system from /proc, over its segments only) per cycle; then
+the ratios pair / node.
+
+    .venv/bin/python bench/bench_pair.py                  # docs/benchmarks.md figures
+    .venv/bin/python bench/bench_pair.py --duration 4 --blocks 1
+
+DDS stays on this machine (ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST); the domain is
+ROS_DOMAIN_ID if set, else one derived from this process id.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+from pathlib import Path
+import queue
+import signal
+import statistics
+import subprocess
+import sys
+import threading
+import time
+from typing import Dict, List, Optional, Sequence
+
+from geometry_msgs.msg import TwistStamped, Vector3Stamped, WrenchStamped
+from nav_msgs.msg import Odometry
+import rclpy
+from rclpy.executors import SingleThreadedExecutor
+from rclpy.node import Node
+from rclpy.qos import QoSProfile, ReliabilityPolicy
+from sensor_msgs.msg import Imu, JointState
+
+WHEELS = ('front_left', 'front_right', 'rear_left', 'rear_right')
+NAMESPACES = {'pair': '/bench/pair', 'node': '/bench/node'}
+BLOCK = ('pair', 'node', 'node', 'pair')
+RELIABLE = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE)
+CLOCK_TICKS = os.sysconf('SC_CLK_TCK')
+BIN = Path(sys.executable).parent
+JOINTS = [f'{w}_wheel_joint' for w in WHEELS] + ['front_left_steering_joint',
+                                                  'front_right_steering_joint']
+
+
+def cpu_seconds(pid: int) -> float:
+    """Return the user + system CPU time of process ``pid``, s."""
+    fields = Path(f'/proc/{pid}/stat').read_text().rsplit(')', 1)[1].split()
+    return (int(fields[11]) + int(fields[12])) / CLOCK_TICKS
+
+
+def _stamp(msg, now_ns: int) -> None:
+    msg.header.stamp.sec, msg.header.stamp.nanosec = divmod(now_ns, 1_000_000_000)
+
+
+def run_publisher(rate: float, segments: Sequence[str], segment_s: float) -> int:
+    """Publish each segment's inputs at ``rate`` Hz; print ``start i`` / ``end i sent``."""
+    rclpy.init()
+    node = Node('bench_pair_publisher')
+    pair = [node.create_publisher(cls, f'{NAMESPACES["pair"]}/{topic}', RELIABLE)
+            for topic, cls in (('joint_states', JointState), ('imu', Imu), ('odom', Odometry))]
+    direct = [node.create_publisher(cls, f'{NAMESPACES["node"]}/{w}/{kind}', RELIABLE)
+              for w in WHEELS for kind, cls in (('load', WrenchStamped),
+                                                ('velocity', TwistStamped),
+                                                ('slip', Vector3Stamped))]
+    while any(p.get_subscription_count() < 1 for p in pair + direct):
+        time.sleep(0.05)
+    time.sleep(1.0)
+    joints = JointState(name=JOINTS, velocity=[50.0] * 4 + [0.0, 0.0],
+                        position=[0.0] * 4 + [0.05, 0.05])
+    imu, odom = Imu(), Odometry()
+    imu.linear_acceleration.z, imu.linear_acceleration.y = 9.81, 2.0
+    odom.twist.twist.linear.x, odom.twist.twist.angular.z = 15.0, 0.1
+    load, velocity, slip = WrenchStamped(), TwistStamped(), Vector3Stamped()
+    load.wrench.force.z, velocity.twist.linear.x, slip.vector.x = 4000.0, 15.0, 0.02
+    ticks = int(round(rate * segment_s))
+    for index, target in enumerate(segments):
+        print(f'start {index}', flush=True)
+        start = time.monotonic()
+        for tick in range(ticks):
+            delay = start + tick / rate - time.monotonic()
+            if delay > 0:
+                time.sleep(delay)
+            now = time.time_ns()
+            if target == 'pair':
+                for msg, publisher in zip((joints, imu, odom), pair):
+                    _stamp(msg, now)
+                    publisher.publish(msg)
+            else:
+                for i, publisher in enumerate(direct):
+                    msg = (load, velocity, slip)[i % 3]
+                    _stamp(msg, now)
+                    publisher.publish(msg)
+        time.sleep(0.5)  # let the target answer before the next segment
+        print(f'end {index} {ticks}', flush=True)
+    node.destroy_node()
+    rclpy.shutdown()
+    return 0
+
+
+def start_targets(log_dir: Path) -> Dict[str, List[subprocess.Popen]]:
+    """Start the pair and the lone force node (the node's defaults, demo-car estimator)."""
+    def start(name: str, namespace: str) -> subprocess.Popen:
+        with open(log_dir / f'{namespace.strip("/").replace("/", "_")}_{name}.log', 'w') as log:
+            return subprocess.Popen([str(BIN / name), '--ros-args', '-r', f'__ns:={namespace}',
+                                     '-p', 'output_depth:=1000', '--log-level', 'error']
+                                    if name == 'tire_force_node' else
+                                    [str(BIN / name), '--ros-args', '-r', f'__ns:={namespace}',
+                                     '--log-level', 'error'], stdout=log,
+                                    stderr=subprocess.STDOUT)
+    return {'pair': [start('tire_slip_estimator', NAMESPACES['pair']),
+                     start('tire_force_node', NAMESPACES['pair'])],
+            'node': [start('tire_force_node', NAMESPACES['node'])]}
+
+
+def measure(rate: float, segments: Sequence[str], segment_s: float, log_dir: Path) -> dict:
+    """Run the segments; return per target: cycles sent, answered, CPU s, latencies ns."""
+    targets = start_targets(log_dir)
+    rclpy.init()
+    listener = Node('bench_pair_listener')
+    executor = SingleThreadedExecutor()
+    executor.add_node(listener)
+    answers: Dict[str, Dict[int, List[int]]] = {t: {} for t in NAMESPACES}
+
+    def record(target: str, msg: WrenchStamped) -> None:
+        stamp = msg.header.stamp.sec * 1_000_000_000 + msg.header.stamp.nanosec
+        answers[target].setdefault(stamp, []).append(time.time_ns())
+    subscriptions = [listener.create_subscription(
+        WrenchStamped, f'{ns}/{w}/force', lambda msg, t=target: record(t, msg), RELIABLE)
+        for target, ns in NAMESPACES.items() for w in WHEELS]
+    result = {t: {'sent': 0, 'cpu_s': 0.0} for t in NAMESPACES}
+    publisher = subprocess.Popen(
+        [sys.executable, __file__, 'publish', '--rate', str(rate), '--segment-duration',
+         str(segment_s), '--segments', *segments], stdout=subprocess.PIPE, text=True)
+    try:
+        while any(s.get_publisher_count() < 1 for s in subscriptions):
+            executor.spin_once(timeout_sec=0.05)
+        cpu_at = {}
+        lines: 'queue.Queue[str]' = queue.Queue()
+        threading.Thread(target=lambda: [lines.put(line) for line in publisher.stdout],
+                         daemon=True).start()
+        done = 0
+        while done < len(segments):
+            executor.spin_once(timeout_sec=0.01)
+            while not lines.empty():
+                words = lines.get().split()
+                target = segments[int(words[1])]
+                pids = [p.pid for p in targets[target]]
+                if words[0] == 'start':
+                    cpu_at[target] = sum(cpu_seconds(pid) for pid in pids)
+                else:
+                    result[target]['cpu_s'] += sum(cpu_seconds(p) for p in pids) - \
+                        cpu_at[target]
+                    result[target]['sent'] += int(words[2])
+                    done += 1
+    finally:
+        publisher.wait()
+        for processes in targets.values():
+            for process in processes:
+                process.send_signal(signal.SIGINT)
+                process.wait(timeout=10)
+        executor.remove_node(listener)
+        listener.destroy_node()
+        rclpy.shutdown()
+    for target, stamps in answers.items():
+        complete = {stamp: times for stamp, times in stamps.items() if len(times) >= 4}
+        result[target]['answered'] = len(complete)
+        result[target]['latency_ns'] = sorted(max(t) - stamp for stamp, t in complete.items())
+    return result
+
+
+def percentile(values: Sequence[int], fraction: float) -> float:
+    """Return the ``fraction`` quantile of sorted ``values``."""
+    return values[min(len(values) - 1, int(fraction * len(values)))] if values else float('nan')
+
+
+def main(argv: Optional[Sequence[str]] = None) -> int:
+    """Run the benchmark (or, internally, its publisher) and print the figures."""
+    parser = argparse.ArgumentParser(description=__doc__.strip().splitlines()[0])
+    parser.add_argument('mode', nargs='?', default='run', choices=('run', 'publish'))
+    parser.add_argument('--rate', type=float, default=100.0,
+                        help='joint_states (and every other input) rate, Hz (default 100)')
+    parser.add_argument('--duration', type=float, default=30.0,
+                        help='seconds of traffic per target (default 30)')
+    parser.add_argument('--blocks', type=int, default=3,
+                        help='blocks of 4 segments (pair, node, node, pair); default 3')
+    parser.add_argument('--segments', nargs='*', help=argparse.SUPPRESS)
+    parser.add_argument('--segment-duration', type=float, help=argparse.SUPPRESS)
+    args = parser.parse_args(argv)
+    os.environ.setdefault('ROS_AUTOMATIC_DISCOVERY_RANGE', 'LOCALHOST')
+    os.environ.setdefault('ROS_DOMAIN_ID', str(20 + os.getpid() % 70))
+    if args.mode == 'publish':
+        return run_publisher(args.rate, args.segments, args.segment_duration)
+    segments = list(BLOCK) * args.blocks
+    segment_s = args.duration / (len(segments) // 2)
+    log_dir = Path(os.environ.get('TMPDIR', '/tmp'))
+    print(f'{args.rate:g} Hz, 4 wheels, {args.duration:g} s per target in {len(segments)} '
+          f'segments of {segment_s:g} s (domain {os.environ["ROS_DOMAIN_ID"]})')
+    result = measure(args.rate, segments, segment_s, log_dir)
+    rows = {}
+    for target, r in result.items():
+        latency = r['latency_ns']
+        rows[target] = (statistics.median(latency) / 1e3 if latency else float('nan'),
+                        percentile(latency, 0.99) / 1e3, r['cpu_s'] / max(r['sent'], 1) * 1e6)
+        print(f'{target:5s}: {r["answered"]} of {r["sent"]} cycles answered by all 4 wheels; '
+              f'latency median {rows[target][0]:.0f} us, p99 {rows[target][1]:.0f} us; CPU '
+              f'{rows[target][2]:.0f} us per cycle ({r["cpu_s"]:.2f} s)')
+    ratios = [a / b for a, b in zip(rows['pair'], rows['node'])]
+    print(f'pair / node: latency median x{ratios[0]:.2f}, p99 x{ratios[1]:.2f}, '
+          f'CPU per cycle x{ratios[2]:.2f}')
+    return 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())

@@ -1,0 +1,115 @@
+"""
+The pair live: tire_slip_estimator and tire_force_node as processes over localhost DDS.
+
+Fed a recorded drive (steady turn, then braking in it) on /joint_states, /imu and /odom,
+the pair's W/force must be the offline path's: tire_force_estimate on the same bag, then
+the force node's model from the same params file called directly.
+"""
+
+import subprocess
+import time
+
+from geometry_msgs.msg import WrenchStamped
+from nav_msgs.msg import Odometry
+from node_test_utils import NS, ros_context, spin_until, stop_process
+import numpy as np
+import pytest
+from rclpy.executors import SingleThreadedExecutor
+from rclpy.node import Node
+from rclpy.qos import QoSProfile, ReliabilityPolicy
+from sensor_msgs.msg import Imu, JointState
+from tire_force_node.bag import decode
+from tire_force_node.bag.store import BagReader, serialize
+from tire_force_node.common.param_file import model_from_params_file
+from tire_force_node.common.share import executable
+import vehicle_bag_utils as drive
+
+pytestmark = pytest.mark.ros
+PAIR = drive.__file__.rsplit('/test/', 1)[0] + '/config/vehicle_pair.yaml'
+NAMESPACE = '/pair'
+RELIABLE = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE)
+DURATION_S = 2.0
+
+
+def offline_forces(tmp_path, bag):
+    """Return {(wheel, stamp): (Fx, Fy, Fz, Mz)} by tire_force_estimate and the library."""
+    result = subprocess.run([str(executable('tire_force_estimate')), str(bag),
+                             str(tmp_path / 'estimated'), '--params-file', PAIR],
+                            capture_output=True, text=True, timeout=120)
+    assert result.returncode == 0, result.stderr
+    _, model = model_from_params_file(PAIR, 'tire_force_node')
+    forces = {}
+    with BagReader(tmp_path / 'estimated') as reader:
+        for wheel in drive.WHEELS:
+            data = decode.read_topics(reader, {f'/{wheel}/{kind}': decode.KINDS[kind]
+                                               for kind in ('slip', 'load', 'velocity')})
+            slip, load, speed = (data[f'/{wheel}/{kind}'] for kind in ('slip', 'load',
+                                                                        'velocity'))
+            assert np.array_equal(slip.stamp, load.stamp)
+            fx, fy, mz = model.forces(slip.values['slip_ratio'], slip.values['slip_angle'],
+                                      load.values['normal_load'], speed.values['speed'],
+                                      slip.values['camber'])
+            for i, stamp in enumerate(slip.stamp):
+                forces[(wheel, int(stamp))] = (fx[i], fy[i], load.values['normal_load'][i],
+                                               mz[i])
+    return forces
+
+
+def test_live_pair_gives_the_offline_forces(tmp_path):
+    messages = drive.drive_messages(duration=DURATION_S)
+    bag = drive.write_messages(tmp_path / 'drive', 'sqlite3', messages)
+    expected = offline_forces(tmp_path, bag)
+    assert len(expected) == 4 * 200
+    logs = {name: tmp_path / f'{name}.log' for name in ('tire_slip_estimator',
+                                                        'tire_force_node')}
+    processes = []
+    try:
+        for name, log in logs.items():
+            with open(log, 'w') as out:
+                processes.append(subprocess.Popen(
+                    [str(executable(name)), '--ros-args', '--params-file', PAIR,
+                     '-r', f'__ns:={NAMESPACE}'], stdout=out, stderr=subprocess.STDOUT))
+        with ros_context() as context:
+            executor = SingleThreadedExecutor(context=context)
+            node = Node('recorder', namespace=NAMESPACE, context=context)
+            executor.add_node(node)
+            publishers = {topic: node.create_publisher(cls, topic[1:], RELIABLE) for topic, cls
+                          in (('/joint_states', JointState), ('/imu', Imu), ('/odom', Odometry))}
+            received = []
+            subscriptions = [node.create_subscription(
+                WrenchStamped, f'{wheel}/force', lambda msg, w=wheel: received.append((w, msg)),
+                RELIABLE) for wheel in drive.WHEELS]
+            try:
+                assert spin_until(executor, lambda: all(
+                    p.get_subscription_count() > 0 for p in publishers.values()) and all(
+                    s.get_publisher_count() > 0 for s in subscriptions), 30.0), \
+                    'the pair was not discovered: ' + logs['tire_slip_estimator'].read_text()
+                time.sleep(1.0)  # discovery the other way round (the pair's own topics)
+                start = time.monotonic()
+                # Recorded timing; joint_states before the IMU and odometry of its stamp.
+                for topic, _, stamp, message in messages:
+                    due = start + (stamp - drive.T0) / NS
+                    while time.monotonic() < due:
+                        executor.spin_once(timeout_sec=max(0.0, due - time.monotonic()))
+                    publishers[topic].publish(serialize(message))
+                assert spin_until(executor, lambda: len(received) >= len(expected), 30.0), \
+                    f'{len(received)} of {len(expected)} forces'
+            finally:
+                executor.remove_node(node)
+                node.destroy_node()
+                executor.shutdown()
+    finally:
+        for process in processes:
+            stop_process(process)
+    live = {}
+    for wheel, msg in received:
+        stamp = msg.header.stamp.sec * NS + msg.header.stamp.nanosec
+        f, t = msg.wrench.force, msg.wrench.torque
+        live[(wheel, stamp)] = (f.x, f.y, f.z, t.z)
+    assert set(live) == set(expected)
+    largest = max(abs(a - b) for key in expected for a, b in zip(live[key], expected[key]))
+    print(f'live pair against the offline path: {len(live)} forces, largest difference '
+          f'{largest:.3g} N')
+    bad = sorted((key, live[key], expected[key]) for key in expected
+                 if max(abs(a - b) for a, b in zip(live[key], expected[key])) > 1e-9)
+    assert largest <= 1e-9, bad[:5]
