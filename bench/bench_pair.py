@@ -52,8 +52,8 @@ BLOCK = ('pair', 'node', 'node', 'pair')
 RELIABLE = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE)
 CLOCK_TICKS = os.sysconf('SC_CLK_TCK')
 BIN = Path(sys.executable).parent
-JOINTS = [f'{w}_wheel_joint' for w in WHEELS] + ['front_left_steering_joint',
-                                                  'front_right_steering_joint']
+JOINTS = [f'{w}_wheel_joint' for w in WHEELS] + [
+    'front_left_steering_joint', 'front_right_steering_joint']
 
 
 def cpu_seconds(pid: int) -> float:

@@ -131,7 +131,7 @@ tire_force_node:
     #   W/force and the parameter W.frame_id
     wheels: [front_left, front_right, rear_left, rear_right]
     # Tire model published on W/force, changeable at runtime; allowed: one of magic_formula,
-    #   dugoff, modified_dugoff, mf61
+    #   dugoff, modified_dugoff, mf61, mf52
     model: magic_formula
     # Also publish W/force/<model> for every model, for side-by-side comparison
     publish_all_models: false
@@ -276,7 +276,8 @@ tire_force_node:
       gy_constant: 1.5
     mf61:
       # mf61: Tyre property file (.tir, FITTYP 61 or 62): the name of a shipped file
-      #   (car_205_60R15.tir, van_185_80R14.tir) or a path; allowed: a string
+      #   (car_205_60R15.tir, van_185_80R14.tir, van_185_80R14_mf52.tir) or a path; allowed: a
+      #   string
       tir_file: car_205_60R15.tir
       # mf61: Inflation pressure, Pa; 0 uses the INFLPRES of the file. Must lie in its [PRESMIN,
       #   PRESMAX]; unit: Pa; allowed: [0, 1e+08]
@@ -285,5 +286,16 @@ tire_force_node:
       #   slip stiffness; unit: dimensionless; allowed: (0, 3]
       friction_scale: 1.0
       # mf61: Side the tyre is mounted on: file (as measured, TYRESIDE), left or right; a side
+      #   other than TYRESIDE mirrors the tyre; allowed: one of file, left, right
+      tyre_side: file
+    mf52:
+      # mf52: Tyre property file (.tir, FITTYP 6 or 21, or PROPERTY_FILE_FORMAT PAC2002): the name
+      #   of a shipped file (car_205_60R15.tir, van_185_80R14.tir, van_185_80R14_mf52.tir) or a
+      #   path; allowed: a string
+      tir_file: van_185_80R14_mf52.tir
+      # mf52: Road friction scale: multiplies LMUX and LMUY of the file (peak friction), keeps the
+      #   slip stiffness; unit: dimensionless; allowed: (0, 3]
+      friction_scale: 1.0
+      # mf52: Side the tyre is mounted on: file (as measured, TYRESIDE), left or right; a side
       #   other than TYRESIDE mirrors the tyre; allowed: one of file, left, right
       tyre_side: file

@@ -43,8 +43,8 @@ def offline_forces(tmp_path, bag):
         for wheel in drive.WHEELS:
             data = decode.read_topics(reader, {f'/{wheel}/{kind}': decode.KINDS[kind]
                                                for kind in ('slip', 'load', 'velocity')})
-            slip, load, speed = (data[f'/{wheel}/{kind}'] for kind in ('slip', 'load',
-                                                                        'velocity'))
+            slip, load, speed = (data[f'/{wheel}/{kind}']
+                                 for kind in ('slip', 'load', 'velocity'))
             assert np.array_equal(slip.stamp, load.stamp)
             fx, fy, mz = model.forces(slip.values['slip_ratio'], slip.values['slip_angle'],
                                       load.values['normal_load'], speed.values['speed'],
@@ -55,8 +55,9 @@ def offline_forces(tmp_path, bag):
     return forces
 
 
-def test_live_pair_gives_the_offline_forces(tmp_path):
-    messages = drive.drive_messages(duration=DURATION_S)
+@pytest.mark.parametrize('odom_every', [2, 4], ids=['odom_100Hz', 'odom_50Hz'])
+def test_live_pair_gives_the_offline_forces(tmp_path, odom_every):
+    messages = drive.drive_messages(duration=DURATION_S, odom_every=odom_every)
     bag = drive.write_messages(tmp_path / 'drive', 'sqlite3', messages)
     expected = offline_forces(tmp_path, bag)
     assert len(expected) == 4 * 200
@@ -76,9 +77,15 @@ def test_live_pair_gives_the_offline_forces(tmp_path):
             publishers = {topic: node.create_publisher(cls, topic[1:], RELIABLE) for topic, cls
                           in (('/joint_states', JointState), ('/imu', Imu), ('/odom', Odometry))}
             received = []
+
+            def record(wheel, msg):
+                received.append((wheel, msg))
+                stamp = msg.header.stamp.sec * NS + msg.header.stamp.nanosec
+                answered[stamp] = answered.get(stamp, 0) + 1
             subscriptions = [node.create_subscription(
-                WrenchStamped, f'{wheel}/force', lambda msg, w=wheel: received.append((w, msg)),
+                WrenchStamped, f'{wheel}/force', lambda msg, w=wheel: record(w, msg),
                 RELIABLE) for wheel in drive.WHEELS]
+            answered = {}
             try:
                 assert spin_until(executor, lambda: all(
                     p.get_subscription_count() > 0 for p in publishers.values()) and all(
@@ -86,11 +93,25 @@ def test_live_pair_gives_the_offline_forces(tmp_path):
                     'the pair was not discovered: ' + logs['tire_slip_estimator'].read_text()
                 time.sleep(1.0)  # discovery the other way round (the pair's own topics)
                 start = time.monotonic()
-                # Recorded timing; joint_states before the IMU and odometry of its stamp.
-                for topic, _, stamp, message in messages:
+                # At the recorded timing, each stamp's IMU and odometry before its
+                # joint_states, and a joint_states message only once the pair has answered
+                # the one before it: so the estimator releases one cycle at a time and the
+                # force node has taken a cycle's slip before the next cycle's load comes,
+                # however loaded the machine (it answers a slip with the latest load). The
+                # estimator's own alignment under any arrival order, and its two-cycle
+                # bursts with 50 Hz odometry, are test_estimator_node's.
+                order = {'/imu': 0, '/odom': 1, '/joint_states': 2}
+                joint_stamps = [m[2] for m in messages if m[0] == '/joint_states']
+                for topic, _, stamp, message in sorted(messages,
+                                                       key=lambda m: (m[2], order[m[0]])):
                     due = start + (stamp - drive.T0) / NS
                     while time.monotonic() < due:
                         executor.spin_once(timeout_sec=max(0.0, due - time.monotonic()))
+                    if topic == '/joint_states':
+                        index = joint_stamps.index(stamp)
+                        if index >= 1:
+                            before = joint_stamps[index - 1]
+                            spin_until(executor, lambda: answered.get(before, 0) >= 4, 10.0)
                     publishers[topic].publish(serialize(message))
                 assert spin_until(executor, lambda: len(received) >= len(expected), 30.0), \
                     f'{len(received)} of {len(expected)} forces'

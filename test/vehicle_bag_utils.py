@@ -100,12 +100,13 @@ JOINT_NAMES = tuple(f'{w}_wheel_joint' for w in WHEELS) + (
 
 
 def drive_messages(duration=2.0, joint_names=JOINT_NAMES, skip_odom=(), missing=(),
-                   start_ns=T0):
+                   start_ns=T0, odom_every=4):
     """
     Return [(topic, msgtype, log time, message)] of the drive, in stamp order.
 
     ``skip_odom``: (start s, end s) ranges without odometry; ``missing``: joint_states
-    indices whose message lacks the front_right wheel joint; ``start_ns``: the first stamp.
+    indices whose message lacks the front_right wheel joint; ``start_ns``: the first stamp;
+    ``odom_every``: odometry at every n-th 5 ms step (4: 50 Hz, 2: 100 Hz).
     """
     messages = []
     for i, t in enumerate(np.arange(0.0, duration, 0.005)):
@@ -119,7 +120,7 @@ def drive_messages(duration=2.0, joint_names=JOINT_NAMES, skip_odom=(), missing=
             messages.append(('/joint_states', JOINT_STATE, stamp, joint_state_msg(
                 stamp, names, velocity, [0.0] * 4 + [STEERING, STEERING])))
         messages.append(('/imu', IMU, stamp, imu_msg(stamp, fx, fy, fz, r)))
-        if i % 4 == 0 and not any(a <= t < b for a, b in skip_odom):
+        if i % odom_every == 0 and not any(a <= t < b for a, b in skip_odom):
             messages.append(('/odom', ODOMETRY, stamp, odom_msg(stamp, vx, vy, r)))
     return messages
 

@@ -1,13 +1,21 @@
 """
-The live node ``tire_force_node``: per-wheel slip/load/velocity topics in, forces out.
+The live nodes: ``tire_force_node`` and ``tire_slip_estimator``.
 
-Its parts: ``force_node`` (the rclpy node and ``main``), ``parameters`` (the parameter
-table and validation), ``arguments`` (the command line), ``config_file`` (the generated
-params YAML), ``wheel_inputs`` (pairing a slip with its load and speed), ``batch`` (one
-model call per batch), ``diagnostics`` and ``endpoint_check`` (``/diagnostics``, peers).
-May import rclpy, the models, ``messages`` and ``common``; no model's equations.
+``tire_force_node``: per-wheel slip/load/velocity in, forces out; ``tire_slip_estimator``:
+a car's joint_states, imu and odom in, those per-wheel inputs out.
+
+The force node's parts: ``force_node`` (the rclpy node and ``main``), ``parameters`` (the
+parameter table and validation), ``arguments`` (the command line, shared), ``config_file``
+(the generated params YAML), ``wheel_inputs`` (pairing a slip with its load and speed),
+``batch`` (one model call per batch), ``diagnostics`` and ``endpoint_check``
+(``/diagnostics``, peers). The estimator's: ``slip_estimator`` (the rclpy node and
+``main``), ``estimator_parameters`` (descriptors of the estimation room's specs),
+``estimator_diagnostics``, ``force_markers`` (MarkerArray arrows of W/force), and
+``pair_config`` (the pair's generated params YAML). May import rclpy, the models, the
+estimation room, ``messages`` and ``common``; no model's equations, no kinematics.
 """
 
 from tire_force_node.node.force_node import main, TireForceNode
+from tire_force_node.node.slip_estimator import SlipEstimator
 
-__all__ = ['TireForceNode', 'main']
+__all__ = ['SlipEstimator', 'TireForceNode', 'main']
