@@ -134,3 +134,15 @@ def test_live_pair_gives_the_offline_forces(tmp_path, odom_every):
     bad = sorted((key, live[key], expected[key]) for key in expected
                  if max(abs(a - b) for a, b in zip(live[key], expected[key])) > 1e-9)
     assert largest <= 1e-9, bad[:5]
+
+
+@pytest.mark.parametrize('argument, message', [
+    ('vehicle.cg_to_front_axle:=5.0', 'vehicle.cg_to_front_axle: 5 m is behind the rear axle'),
+    ('vehicle.mass:=1600', 'vehicle.mass'),
+    ('front_left.joint_sign:=0', 'front_left.joint_sign'),
+])
+def test_bad_start_parameters_end_the_estimator_with_one_reason(argument, message):
+    result = subprocess.run([str(executable('tire_slip_estimator')), '--ros-args', '-p',
+                             argument], capture_output=True, text=True, timeout=60)
+    assert result.returncode == 1
+    assert 'invalid parameters' in result.stderr and message in result.stderr

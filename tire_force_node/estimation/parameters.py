@@ -303,7 +303,8 @@ def complete(values: Mapping[str, Any]) -> Dict[str, Any]:
     return {name: result[name] for name in specs}
 
 
-def _check_cg(checked: Mapping[str, Any]) -> None:
+def check_geometry(checked: Mapping[str, Any]) -> None:
+    """Raise ``ValueError`` when the CG is behind the rear axle (checked values by name)."""
     wheelbase, cg = checked['vehicle.wheelbase'], checked['vehicle.cg_to_front_axle']
     if cg > wheelbase:
         raise ValueError(f'vehicle.cg_to_front_axle: {cg:g} m is behind the rear axle '
@@ -317,7 +318,7 @@ def build_config(values: Mapping[str, Any]) -> EstimatorConfig:
     checked: Dict[str, Any] = {}
     for name, value in full.items():
         if name == FRONT_ROLL_SHARE:  # its default needs a valid geometry: check that first
-            _check_cg(checked)
+            check_geometry(checked)
         checked[name] = specs[name].check(value)
     wheelbase = checked['vehicle.wheelbase']
     wheels = checked['wheels']

@@ -32,6 +32,8 @@ def descriptor(spec: Spec) -> ParameterDescriptor:
             from_value=spec.minimum if math.isfinite(spec.minimum) else -_FLOAT_MAX,
             to_value=spec.maximum if math.isfinite(spec.maximum) else _FLOAT_MAX, step=0.0)]
     elif spec.kind == 'int' and spec.choices:
-        result.integer_range = [IntegerRange(from_value=min(spec.choices),
-                                             to_value=max(spec.choices), step=0)]
+        # -1 and 1 only: the step between them (rclpy checks from_value + n * step).
+        low, high = min(spec.choices), max(spec.choices)
+        result.integer_range = [IntegerRange(from_value=low, to_value=high,
+                                             step=(high - low) if len(spec.choices) == 2 else 1)]
     return result

@@ -485,21 +485,23 @@ def run(node: Node, stop_requested: List[int]) -> None:
         executor.remove_node(node)
 
 
-def main(args: Optional[Sequence[str]] = None) -> int:
+def serve(argv: Sequence[str], name: str, make_node: Callable[[], Node],
+          make_parser: Callable[[], Any] = arguments.parser) -> int:
     """
-    Run the node until SIGINT or SIGTERM; return the exit status.
+    Run the node ``make_node()`` until SIGINT or SIGTERM; return the exit status.
 
-    1: a parameter value or ROS argument (params file) that cannot be used, 2: an unknown
-    argument (:mod:`tire_force_node.node.arguments`); each said in one line.
+    ``argv`` is the command line (program name first), checked first with the help of
+    ``make_parser`` (:func:`tire_force_node.node.arguments.check`). 1: a parameter value or
+    ROS argument (params file) that cannot be used, 2: an unknown argument; each said in
+    one line naming the node ``name``.
     """
-    argv = list(sys.argv if args is None else args)
-    status = arguments.check(argv)
+    status = arguments.check(argv, make_parser=make_parser)
     if status is not None:
         return status
     try:
-        rclpy.init(args=argv, signal_handler_options=SignalHandlerOptions.NO)
+        rclpy.init(args=list(argv), signal_handler_options=SignalHandlerOptions.NO)
     except _rclpy.RCLError as error:  # the arguments were checked: the environment, say
-        print(f'{NODE_NAME}: error: {arguments.ros_error_text(error)}', file=sys.stderr)
+        print(f'{name}: error: {arguments.ros_error_text(error)}', file=sys.stderr)
         return 1
     stop_requested: List[int] = []
     previous = {sig: signal.signal(sig, lambda signum, _frame: stop_requested.append(signum))
@@ -507,9 +509,9 @@ def main(args: Optional[Sequence[str]] = None) -> int:
     node = None
     try:
         try:
-            node = TireForceNode()
+            node = make_node()
         except (ValueError, ParameterException) as error:
-            rclpy.logging.get_logger(NODE_NAME).fatal(f'invalid parameters: {error}')
+            rclpy.logging.get_logger(name).fatal(f'invalid parameters: {error}')
             return 1
         run(node, stop_requested)
         return 0
@@ -519,3 +521,8 @@ def main(args: Optional[Sequence[str]] = None) -> int:
         rclpy.try_shutdown()
         for sig, handler in previous.items():
             signal.signal(sig, handler)
+
+
+def main(args: Optional[Sequence[str]] = None) -> int:
+    """Run the node until SIGINT or SIGTERM; return the exit status (see :func:`serve`)."""
+    return serve(list(sys.argv if args is None else args), NODE_NAME, TireForceNode)

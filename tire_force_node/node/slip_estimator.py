@@ -29,7 +29,6 @@ import argparse
 from collections import OrderedDict
 from functools import partial
 import os
-import signal
 import sys
 import time
 from typing import Any, Dict, List, Optional, Sequence, Tuple
@@ -40,14 +39,10 @@ from geometry_msgs.msg import (Twist, TwistStamped, Vector3, Vector3Stamped, Wre
                                WrenchStamped)
 from nav_msgs.msg import Odometry
 from rcl_interfaces.msg import SetParametersResult
-import rclpy
 from rclpy.clock import Clock, ClockType
-from rclpy.exceptions import ParameterException
-from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 from rclpy.qos import QoSProfile, ReliabilityPolicy
-from rclpy.signals import SignalHandlerOptions
 from sensor_msgs.msg import Imu, JointState
 from std_msgs.msg import Header
 from tire_force_node.estimation import build_config, estimate, EstimatorConfig
@@ -55,16 +50,16 @@ from tire_force_node.estimation.alignment import (HELD, LiveAligner, Released, S
                                                   STALE)
 from tire_force_node.estimation.estimator import aligned_inputs
 from tire_force_node.estimation.joints import JointReader, WheelJoints
-from tire_force_node.estimation.parameters import (check_wheels, default_value, GLOBALS,
+from tire_force_node.estimation.parameters import (check_geometry, check_wheels,
+                                                   default_value, FRONT_ROLL_SHARE, GLOBALS,
                                                    specs_for)
 from tire_force_node.messages import conversion, vehicle
-from tire_force_node.node import arguments
 from tire_force_node.node.config_file import scalar
 from tire_force_node.node.diagnostics import Throttle
 from tire_force_node.node.estimator_diagnostics import EstimatorCounters, status
 from tire_force_node.node.estimator_parameters import descriptor
 from tire_force_node.node.force_markers import arrows
-from tire_force_node.node.force_node import qos_profile, run
+from tire_force_node.node.force_node import qos_profile, serve
 from visualization_msgs.msg import MarkerArray
 
 NODE_NAME = 'tire_slip_estimator'
@@ -107,6 +102,8 @@ class SlipEstimator(Node):
         self._specs = specs_for(wheels)
         values: Dict[str, Any] = {'wheels': wheels}
         for name, spec in self._specs.items():
+            if name == FRONT_ROLL_SHARE:  # its default needs a valid geometry
+                check_geometry(values)
             if name != 'wheels':
                 values[name] = self.declare_parameter(name, default_value(spec, values),
                                                       descriptor(spec)).value
@@ -366,33 +363,7 @@ def _parser() -> argparse.ArgumentParser:
 
 def main(args: Optional[Sequence[str]] = None) -> int:
     """Run the node until SIGINT or SIGTERM; return the exit status (1: bad parameters)."""
-    argv = list(sys.argv if args is None else args)
-    code = arguments.check(argv, make_parser=_parser)
-    if code is not None:
-        return code
     # The force node pairs each slip with the load sent before it: publish synchronously,
     # so that W/load reaches it before W/slip (as tire_force_replay does).
     os.environ.setdefault('RMW_FASTRTPS_PUBLICATION_MODE', 'SYNCHRONOUS')
-    try:
-        rclpy.init(args=argv, signal_handler_options=SignalHandlerOptions.NO)
-    except _rclpy.RCLError as error:
-        print(f'{NODE_NAME}: error: {arguments.ros_error_text(error)}', file=sys.stderr)
-        return 1
-    stop_requested: List[int] = []
-    previous = {sig: signal.signal(sig, lambda signum, _frame: stop_requested.append(signum))
-                for sig in (signal.SIGINT, signal.SIGTERM)}
-    node = None
-    try:
-        try:
-            node = SlipEstimator()
-        except (ValueError, ParameterException) as error:
-            rclpy.logging.get_logger(NODE_NAME).fatal(f'invalid parameters: {error}')
-            return 1
-        run(node, stop_requested)
-        return 0
-    finally:
-        if node is not None:
-            node.destroy_node()
-        rclpy.try_shutdown()
-        for sig, handler in previous.items():
-            signal.signal(sig, handler)
+    return serve(list(sys.argv if args is None else args), NODE_NAME, SlipEstimator, _parser)
