@@ -5,12 +5,14 @@ One job per module: ``topics`` (the node's topic names and types), ``errors`` (o
 errors and warnings), ``store`` (open, check and write bags), ``fast_decode`` (bulk numpy
 decoding of fixed-layout CDR), ``decode`` (topics to arrays with the shared conversion),
 ``progress`` (progress bars), ``options`` (command lines: option values and ROS names
-checked while parsing), ``scenarios`` and ``make_bag`` (synthetic bags), ``samples``
-(inputs paired as the node pairs them), ``peaks`` (pure-slip peaks: searched, or on a
-grid with a bound), ``metrics``, ``decimate`` (plot data of fixed size), ``comparison``
-(one bag's work), ``summary`` (its small tables, merged over bags), ``fleet`` (many bags
-in processes or on Dask, resumable), ``report`` and ``compare`` (the offline comparison),
-``replay`` (the only module that needs rclpy).
+checked while parsing), ``scenarios`` and ``make_bag`` (synthetic bags), ``vehicle_sim``
+and ``vehicle_bag`` (the ``vehicle`` scenario: a simulated car recorded as a stack records
+it), ``samples`` (inputs paired as the node pairs them), ``peaks`` (pure-slip peaks:
+searched, or on a grid with a bound), ``metrics``, ``decimate`` (plot data of fixed size),
+``comparison`` (one bag's work), ``truth`` (estimated inputs against a simulated truth),
+``summary`` (a bag's small tables, merged over bags), ``fleet`` (many bags in processes or
+on Dask, resumable), ``report`` and ``compare`` (the offline comparison), ``replay`` (the
+only module that needs rclpy).
 May import the models, ``messages``, ``common``, the paper's definitions and, for the
 replay and the pairing rule it must follow, the node's ``wheel_inputs``.
 """

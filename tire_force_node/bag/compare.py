@@ -26,8 +26,8 @@ from tire_force_node.bag import comparison as comparing, topics
 from tire_force_node.bag.errors import (BagError, fail, interrupted, sigterm_as_interrupt,
                                         ToolError, warn)
 from tire_force_node.bag.fleet import BagFailure, Part, ResultCache, run_each
-from tire_force_node.bag.options import (finite, fleet_options, namespace, ToolParser,
-                                         wheel_list)
+from tire_force_node.bag.options import (add_window_options, finite, fleet_options, namespace,
+                                         ToolParser, wheel_list, window_of)
 from tire_force_node.bag.report import time_series_png, write_report
 from tire_force_node.bag.store import atomic_directory, BagReader, check_output_dir
 from tire_force_node.bag.summary import BagResult, merge_parts, merge_results, Summary
@@ -75,10 +75,12 @@ def parse_args(argv: Optional[Sequence[str]]) -> argparse.Namespace:
                         "replayed bag records the node's own, used instead as for --speed")
     parser.add_argument('--no-fast', action='store_true',
                         help='decode every message with the generic deserializer')
+    add_window_options(parser)
     fleet_options(parser, 'bags compared at once', 'the workers must see the bag paths')
     parser.add_argument('--split-wheels', action='store_true',
                         help='with fewer bags than --workers, compare the wheels of a long '
-                        'bag in separate processes (faster on idle cores, ~1.6x the memory)')
+                        'bag in separate processes (faster on idle cores, ~1.6x the memory; '
+                        'not with --from/--until)')
     parser.add_argument('--fresh', action='store_true',
                         help="ignore a previous run's finished bags in OUT.partial/")
     return parser.parse_args(argv)
@@ -152,6 +154,7 @@ class CompareTask:
     load_timeout: Optional[float] = None
     velocity_timeout: Optional[float] = None
     fast: bool = True
+    window: Optional[comparing.Window] = None
 
     def __call__(self, path: str, wheels: Optional[Tuple[str, ...]] = None) -> BagResult:
         """Read the bag ``path`` (only ``wheels``: a part of it) and return its tables."""
@@ -159,7 +162,7 @@ class CompareTask:
         bag = comparing.load_bag(Path(path), self.reference, self.namespace,
                                  self.wheels if whole else wheels, self.speed,
                                  self.load_timeout, self.fast, self.velocity_timeout,
-                                 require_samples=whole)
+                                 self.window, require_samples=whole)
         models = {label: built(spec) for label, spec in self.models}
         reference = built(self.reference_model) if self.reference_model else None
         return comparing.summarize(bag, models, self.reference, reference, draw=whole)
@@ -175,7 +178,9 @@ def plan_parts(paths: Sequence[str], args: argparse.Namespace) -> List[List[Part
     part of the bag: more memory in all than one process.
     """
     per_bag = args.workers // len(paths)
-    if args.scheduler is not None or per_bag < 2 or not args.split_wheels:
+    # A window is cut from the bag's first sample: the whole bag's, never a part's.
+    if args.scheduler is not None or per_bag < 2 or not args.split_wheels or \
+            window_of(args) is not None:
         return [[(path, None)] for path in paths]
     plan: List[List[Part]] = []
     for path in paths:
@@ -215,6 +220,7 @@ def _progress(done: int, total: int, path: str, what: str) -> None:
 
 def run(args: argparse.Namespace) -> Tuple[Summary, List[Path]]:
     """Run the comparison described by ``args``; return it and the files written."""
+    window = window_of(args)
     models, reference_model = choose_models(args)
     out = args.out
     if out.exists() and out.is_dir() and not any(out.iterdir()):
@@ -225,7 +231,7 @@ def run(args: argparse.Namespace) -> Tuple[Summary, List[Path]]:
                        model_spec(reference_model) if reference_model else None,
                        args.namespace,
                        tuple(args.wheels) if args.wheels else None, args.speed,
-                       args.load_timeout, args.velocity_timeout, not args.no_fast)
+                       args.load_timeout, args.velocity_timeout, not args.no_fast, window)
     cache = ResultCache(out.with_name(out.name + '.partial'), task)
     if args.fresh:
         cache.remove()
@@ -240,7 +246,7 @@ def run(args: argparse.Namespace) -> Tuple[Summary, List[Path]]:
         raise ToolError('; '.join(error for _, error in failed) if len(failed) == 1 else
                         f'every bag failed ({len(failed)}): ' +
                         '; '.join(error for _, error in failed))
-    summary = merge_results(results, failed)
+    summary = merge_results(results, failed, window)
     for note in summary.notes:
         warn(TOOL, note)
     curves = dict(models)

@@ -13,14 +13,14 @@ against the offline evaluation of the model that was active at each stamp.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 import json
 import math
 from pathlib import Path
 from typing import Any, Dict, List, Mapping, Optional, Sequence, Tuple
 
 import numpy as np
-from tire_force_node.bag import topics
+from tire_force_node.bag import topics, truth
 from tire_force_node.bag.decimate import envelope, occupied_cells, SparseHistogram
 from tire_force_node.bag.decode import KINDS, read_topics, TOPIC_KINDS, TopicData
 from tire_force_node.bag.errors import BagError
@@ -45,6 +45,8 @@ DEFAULT_LOAD_TIMEOUT = 0.1
 DEFAULT_VELOCITY_TIMEOUT = 0.5
 #: Columns of a force topic, in conversion.wrench_from_msg order.
 FORCE_COLUMNS = ('fx', 'fy', 'fz', 'mz')
+#: A time window (from, until) in s from a bag's first sample; until None: to the end.
+Window = Tuple[float, Optional[float]]
 
 
 @dataclass(frozen=True)
@@ -78,6 +80,8 @@ class BagInputs:
     #: Lines for the reader about this bag (e.g. an option the bag's record overrides, the
     #: messages a topic excluded).
     notes: List[str] = field(default_factory=list)
+    #: Per wheel: the simulated truth (W/true_slip, W/true_load), when the bag has it.
+    truth: Dict[str, Tuple[TopicData, TopicData]] = field(default_factory=dict)
 
 
 def parse_model_records(path: Path, messages: Sequence[bytes]) -> List[ModelRecord]:
@@ -124,7 +128,7 @@ def _node_setting(path: Path, name: str, given: Optional[float], recorded: Optio
 def load_bag(path: Path, reference: str, namespace: str = '',
              wheels: Optional[Sequence[str]] = None, speed: Optional[float] = None,
              load_timeout: Optional[float] = None, fast: bool = True,
-             velocity_timeout: Optional[float] = None,
+             velocity_timeout: Optional[float] = None, window: Optional[Window] = None,
              require_samples: bool = True) -> BagInputs:
     """
     Read one bag for the comparison; raise ``BagError`` naming the file and topic.
@@ -134,8 +138,10 @@ def load_bag(path: Path, reference: str, namespace: str = '',
     (made by the replay) gives the node's own values, which take precedence: the pairing
     must follow what the node did; a note in ``notes`` says when a given value is not
     used. A record older than the node's ``velocity_timeout`` has none: it is paired as a
-    bag without a record. ``require_samples``: raise ``BagError`` when no wheel has a
-    sample (off for a part of a bag's wheels: the whole bag is checked, ``NO_SAMPLES``).
+    bag without a record. ``window`` keeps only the samples stamped in [from, until) s
+    after the bag's first sample (paired before the cut, so a sample's load may precede it).
+    ``require_samples``: raise ``BagError`` when no wheel has a sample (off for a part of a
+    bag's wheels: the whole bag is checked, ``NO_SAMPLES``; never with a window).
     """
     with BagReader(path) as bag:
         found = topics.wheels_in(list(bag.topics), namespace)
@@ -147,7 +153,8 @@ def load_bag(path: Path, reference: str, namespace: str = '',
             kinds.append('force')
         bag.require(topics.expected_topics(namespace, chosen, kinds),
                     'the expected topics')
-        optional = [kind for kind in ('velocity', 'force') if kind not in kinds]
+        optional = [kind for kind in ('velocity', 'force') + truth.TRUTH_KINDS
+                    if kind not in kinds]
         wanted = {topic: KINDS[TOPIC_KINDS[kind]]
                   for kind in kinds + optional for wheel in chosen
                   for topic in [topics.wheel_topic(namespace, wheel, kind)]
@@ -179,12 +186,41 @@ def load_bag(path: Path, reference: str, namespace: str = '',
                                        topic(source))
         if topic('force') is not None:
             inputs.recorded[wheel] = topic('force')
+        if topic('true_slip') is not None and topic('true_load') is not None:
+            inputs.truth[wheel] = (topic('true_slip'), topic('true_load'))
     # Only the counts of the topics are kept: the inputs' arrays are in the samples now.
     inputs.notes += [f'{path}: topic {d.topic}: excluded {d.excluded} of {d.total} messages '
                      f'({d.reason})' for d in data.values() if d.excluded]
     if require_samples and not any(len(samples) for samples in inputs.samples.values()):
         raise BagError(path, f'{NO_SAMPLES} {load_timeout:g} s')
+    if window is not None:
+        _keep_window(inputs, window)
     return inputs
+
+
+def _keep_window(inputs: BagInputs, window: Window) -> None:
+    """Keep the samples (and node outputs) of ``inputs`` stamped inside ``window``."""
+    first = min(int(s.stamp[0]) for s in inputs.samples.values() if len(s))
+    low = first + int(round(window[0] * NS_PER_S))
+    high = None if window[1] is None else first + int(round(window[1] * NS_PER_S))
+
+    def inside(stamp: np.ndarray) -> np.ndarray:
+        return (stamp >= low) & (stamp < high) if high is not None else stamp >= low
+    for wheel, samples in inputs.samples.items():
+        keep = inside(samples.stamp)
+        inputs.samples[wheel] = samples.select(keep)
+        if wheel in inputs.reference:
+            index, data = inputs.reference[wheel]
+            inputs.reference[wheel] = (index[keep], data)
+        if wheel in inputs.recorded:
+            data = inputs.recorded[wheel]
+            mask = inside(data.stamp)
+            inputs.recorded[wheel] = replace(data, stamp=data.stamp[mask], values={
+                name: column[mask] for name, column in data.values.items()})
+    if not any(len(samples) for samples in inputs.samples.values()):
+        until = 'the end' if window[1] is None else f'{window[1]:g} s'
+        raise BagError(inputs.path, f'no samples from {window[0]:g} s to {until} after its '
+                       'first sample')
 
 
 def _reference_forces(bag: BagInputs, wheel: str, reference_model: Optional[TireModel],
@@ -285,13 +321,16 @@ def summarize(bag: BagInputs, models: Mapping[str, TireModel], reference: str,
             centres, low, high = envelope(time, values, 0.0, (stop - start) / NS_PER_S)
             columns[key] = (low, high)
         envelopes.append(WheelEnvelope(wheel, centres, columns))
+    input_errors = [truth.wheel_errors(bag.path, wheel, bag.samples[wheel], *bag.truth[wheel])
+                    for wheel in bag.wheels if wheel in bag.truth]
     result = BagResult(str(bag.path), reference, labels, list(bag.wheels), sums, linear,
                        recorded_check(bag), _notes(bag, reference), bag.records,
                        {key: SparseHistogram.merge(parts) for key, parts in errors.items()},
                        LoadBins.merge(loads),
                        {f: np.unique(np.concatenate(parts)) for f, parts in cells.items()},
                        envelopes=envelopes, start=start,
-                       samples=sum(len(s) for s in bag.samples.values()))
+                       samples=sum(len(s) for s in bag.samples.values()),
+                       input_errors=input_errors)
     if draw:
         result.figure = time_series_png(result, envelopes, start)
         result.envelopes = []

@@ -24,6 +24,7 @@ from tire_force_node.bag.decimate import cell_centres, stroke
 from tire_force_node.bag.metrics import component, COMPONENTS
 from tire_force_node.bag.summary import (BagResult, FORCE_CELL, LoadBins, SLIP_CELLS, Summary,
                                          WheelEnvelope)
+from tire_force_node.bag.truth import truth_section
 from tire_force_node.common.atomic_write import atomic_path, write_text
 from tire_force_node.common.plotting import plt, save_figure
 from tire_force_node.messages.conversion import NS_PER_S
@@ -126,7 +127,7 @@ def report_markdown(summary: Summary, figures: Sequence[str]) -> str:
         '# Tire model comparison\n',
         f'Bags: {", ".join(str(b) for b in summary.bags)}  ',
         f'Reference: **{summary.reference}**; models: {", ".join(summary.labels)}  ',
-        f'Samples compared per wheel: {counts}\n',
+        f'Samples compared per wheel: {counts}{_window_text(summary)}\n',
         'Errors are model minus reference. *err at peak*: at the sample where the '
         "reference's magnitude is largest. *linear region*: share of samples where the "
         "model's |Fx| and |Fy| are at most 50 % of its own pure-slip peaks at that "
@@ -135,6 +136,7 @@ def report_markdown(summary: Summary, figures: Sequence[str]) -> str:
     ]
     for wheel in summary.wheels:
         parts += [f'## {wheel}\n', summary_table(summary, wheel)]
+    parts += truth_section(summary.input_errors)
     if len(summary.bags) > 1 or summary.failed:
         parts += ['## Fleet: per bag and wheel\n',
                   f'{len(summary.bags)} bag(s) compared'
@@ -163,6 +165,15 @@ def report_markdown(summary: Summary, figures: Sequence[str]) -> str:
     parts.append('## Figures\n')
     parts += [f'![{name}]({name})\n' for name in figures]
     return '\n'.join(parts)
+
+
+def _window_text(summary: Summary) -> str:
+    """Return ``', stamped from A s to B s of each bag'`` for a time window, else ``''``."""
+    if summary.window is None:
+        return ''
+    start, until = summary.window
+    end = 'its end' if until is None else f'{until:g} s'
+    return f", stamped from {start:g} s to {end} after each bag's first sample"
 
 
 def metrics_csv(rows: Sequence[Dict[str, Any]], columns: Sequence[str]) -> str:
@@ -198,7 +209,8 @@ def metrics_json(summary: Summary) -> str:
         'model_records': {bag: [{'from_stamp_ns': r.from_stamp_ns, 'model': r.model}
                                 for r in records]
                           for bag, records in summary.records.items()},
-        'notes': summary.notes,
+        'notes': summary.notes, 'window': summary.window,
+        'input_errors': summary.input_errors,
     }
     return json.dumps(_clean(document), indent=2, allow_nan=False) + '\n'
 
@@ -285,6 +297,8 @@ def time_series_figure(result: BagResult, envelopes: Sequence[WheelEnvelope],
                       'label': result.reference},
         'node': {'color': 'black', 'linestyle': ':', 'linewidth': 1.4,
                  'label': 'node output (W/force)'}}
+    # The switches inside the plotted time (a --from window may start after some).
+    records = [r for r in result.records[1:] if r.from_stamp_ns >= start]
     for row, wheel in enumerate(wheels):
         for column, force in enumerate(('fx', 'fy')):
             ax = axes[row][column]
@@ -293,12 +307,12 @@ def time_series_figure(result: BagResult, envelopes: Sequence[WheelEnvelope],
                     continue
                 x, y = stroke(wheel.centres, *wheel.series[name, force])
                 ax.plot(x, y, '-', **styles.get(name, {'linewidth': 1.0, 'label': name}))
-            for record in result.records[1:]:
+            for record in records:
                 ax.axvline((record.from_stamp_ns - start) / NS_PER_S, color='red',
                            linestyle='--', linewidth=1.0)
             ax.set_ylabel(f'{wheel.wheel}\n{force.upper()[0]}{force[1]} [N]', fontsize=8)
             ax.grid(True, alpha=0.3)
-    for record in result.records[1:]:
+    for record in records:
         axes[0][0].annotate(f'→ {record.model}', ((record.from_stamp_ns - start) / NS_PER_S,
                                                   1.0),
                             xycoords=('data', 'axes fraction'), fontsize=7, color='red',

@@ -17,7 +17,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 import math
-from typing import Any, Dict, List, Sequence, Tuple
+from typing import Any, Dict, List, Optional, Sequence, Tuple
 
 import numpy as np
 from tire_force_node.bag.decimate import SparseHistogram
@@ -120,6 +120,8 @@ class BagResult:
     start: int = 0
     #: Samples over all wheels (with a reference or not).
     samples: int = 0
+    #: The estimated inputs against the simulated truth (``truth.wheel_errors`` rows).
+    input_errors: List[Dict[str, Any]] = field(default_factory=list)
     #: Wall-clock seconds of the bag's work (progress only; not in the report).
     seconds: float = 0.0
 
@@ -143,6 +145,9 @@ class Summary:
     figures: Dict[str, bytes]
     #: (bag, one-line error) of the bags that failed.
     failed: List[Tuple[str, str]] = field(default_factory=list)
+    #: The time window (from, until) s of every bag, None for the whole bags.
+    window: Optional[Tuple[float, Optional[float]]] = None
+    input_errors: List[Dict[str, Any]] = field(default_factory=list)
 
     def compared(self, wheel: str) -> int:
         """Return the samples of ``wheel`` compared with the reference, over all bags."""
@@ -170,7 +175,8 @@ def merge_parts(parts: Sequence[BagResult]) -> BagResult:
         LoadBins.merge([p.loads for p in parts]),
         {f: np.unique(np.concatenate([p.cells[f] for p in parts])) for f in first.cells},
         envelopes=envelopes, start=start, samples=sum(p.samples for p in parts),
-        seconds=sum(p.seconds for p in parts))
+        seconds=sum(p.seconds for p in parts),
+        input_errors=[row for p in parts for row in p.input_errors])
 
 
 def _row(scope: str, label: str, name: str, sums: ErrorSums, linear: int) -> Dict[str, Any]:
@@ -178,8 +184,8 @@ def _row(scope: str, label: str, name: str, sums: ErrorSums, linear: int) -> Dic
             'linear_share': linear / sums.count if sums.count else math.nan}
 
 
-def merge_results(results: Sequence[BagResult], failed: Sequence[Tuple[str, str]] = ()
-                  ) -> Summary:
+def merge_results(results: Sequence[BagResult], failed: Sequence[Tuple[str, str]] = (),
+                  window: Optional[Tuple[float, Optional[float]]] = None) -> Summary:
     """Return the report's tables over ``results`` (in the bags' order; see module)."""
     first = results[0]
     wheels: List[str] = []
@@ -210,4 +216,5 @@ def merge_results(results: Sequence[BagResult], failed: Sequence[Tuple[str, str]
                    [n for r in results for n in r.notes],
                    {r.path: list(r.records) for r in results}, errors,
                    LoadBins.merge([r.loads for r in results]), cells,
-                   {r.path: r.figure for r in results}, list(failed))
+                   {r.path: r.figure for r in results}, list(failed), window,
+                   [row for r in results for row in r.input_errors])

@@ -15,7 +15,7 @@ from pathlib import Path
 from typing import Dict, List, Optional, Sequence, Tuple
 
 import numpy as np
-from tire_force_node.bag.comparison import load_bag, MEASURED
+from tire_force_node.bag.comparison import load_bag, MEASURED, Window
 from tire_force_node.bag.fleet import BagFailure, Progress, run_each
 from tire_force_node.fitting.data import FitData, FitDataError, INPUTS, make_fit_data
 
@@ -42,11 +42,13 @@ class FitBagTask:
     speed: Optional[float] = None
     load_timeout: Optional[float] = None
     velocity_timeout: Optional[float] = None
+    window: Optional[Window] = None
 
     def __call__(self, path: str, wheels: Optional[Tuple[str, ...]] = None) -> BagColumns:
         """Return the samples and measured forces of the bag ``path``."""
         bag = load_bag(Path(path), MEASURED, self.namespace, wheels or self.wheels,
-                       self.speed, self.load_timeout, velocity_timeout=self.velocity_timeout)
+                       self.speed, self.load_timeout, velocity_timeout=self.velocity_timeout,
+                       window=self.window)
         columns: Dict[str, List[np.ndarray]] = {name: [] for name in COLUMNS}
         stale = unmatched = 0
         for wheel in bag.wheels:
@@ -68,7 +70,8 @@ class FitBagTask:
 def read_bags(paths: Sequence[str], namespace: str = '',
               wheels: Optional[Sequence[str]] = None, speed: Optional[float] = None,
               load_timeout: Optional[float] = None,
-              velocity_timeout: Optional[float] = None, workers: int = 1,
+              velocity_timeout: Optional[float] = None, window: Optional[Window] = None,
+              workers: int = 1,
               scheduler: Optional[str] = None,
               failures: Optional[List[BagFailure]] = None,
               progress: Optional[Progress] = None) -> FitData:
@@ -79,13 +82,15 @@ def read_bags(paths: Sequence[str], namespace: str = '',
     ``velocity_timeout`` (s) older than the slip, and ``load_timeout`` (s) makes a slip
     without a fresh load stale, as the node's parameters of those names (None: the node's
     defaults; a bag made by the replay records the node's own, which are used instead, as
-    in ``tire_force_compare``). The bags are read in ``workers`` processes or on the Dask
+    in ``tire_force_compare``). ``window`` (from, until) keeps the samples stamped in
+    [from, until) s after each bag's first sample, as ``tire_force_compare --from --until``.
+    The bags are read in ``workers`` processes or on the Dask
     cluster of ``scheduler`` (``fleet.run_each``), the samples put together in the bags'
     order. A bag that cannot be read raises ``FitDataError`` naming the file and topic,
     unless ``failures`` is a list: then it is appended there and the other bags are used.
     """
     task = FitBagTask(namespace, tuple(wheels) if wheels else None, speed, load_timeout,
-                      velocity_timeout)
+                      velocity_timeout, window)
     outcomes = run_each(task, [(str(path), None) for path in paths], workers, scheduler,
                         progress=progress)
     failed = [o for o in outcomes if isinstance(o, BagFailure)]
@@ -99,8 +104,10 @@ def read_bags(paths: Sequence[str], namespace: str = '',
         raise FitDataError(f'{", ".join(map(str, paths))}: no slip message with a fresh load '
                            f'in wheels {", ".join(used_wheels)}')
     used = [str(path) for path, o in zip(paths, outcomes) if not isinstance(o, BagFailure)]
+    span = '' if window is None else ', {:g} s to {}'.format(
+        window[0], 'the end' if window[1] is None else f'{window[1]:g} s')
     source = (f'bag {", ".join(used)} (wheels {", ".join(used_wheels)}, '
-              'measured W/measured_force)')
+              f'measured W/measured_force{span})')
     data = make_fit_data(source, {name: np.concatenate([bag.columns[name] for bag in read])
                                   for name in COLUMNS})
     notes = list(data.notes)

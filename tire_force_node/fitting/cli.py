@@ -25,7 +25,7 @@ from tire_force_node import paper
 from tire_force_node.bag import comparison as comparing
 from tire_force_node.bag.errors import BagError, ToolError
 from tire_force_node.bag.fleet import BagFailure
-from tire_force_node.bag.options import finite, fleet_options
+from tire_force_node.bag.options import add_window_options, finite, fleet_options, window_of
 from tire_force_node.common.atomic_write import write_text
 from tire_force_node.common.param_file import (DEFAULT_NODE_NAME, model_from_params_file,
                                                write_params_file)
@@ -108,6 +108,7 @@ def build_parser() -> argparse.ArgumentParser:
                         'gives it the --speed instead, as the node parameter '
                         f'velocity_timeout (default: {comparing.DEFAULT_VELOCITY_TIMEOUT:g}); '
                         "a replayed bag records the node's own, used instead")
+    add_window_options(source)
     fleet_options(source, 'bags: read at once', 'the fit itself runs here')
     params = parser.add_argument_group('parameters')
     params.add_argument('--start', metavar='FILE',
@@ -166,11 +167,14 @@ def load_data(args: argparse.Namespace,
     """
     if args.csv:
         return read_csv(args.csv)
+    window = window_of(args)
     if args.bag:
         return read_bags(args.bag, args.namespace, args.wheels, args.speed,
-                         args.load_timeout, args.velocity_timeout, args.workers,
+                         args.load_timeout, args.velocity_timeout, window, args.workers,
                          args.scheduler, failures,
                          _progress if len(args.bag) > 1 else None)
+    if window is not None:
+        raise FitError('--from and --until cut bags (--bag) in time')
     label, model = reference_model(args.reference)
     if args.reference_set:
         model = with_settings(model, args.reference_set, '--reference-set')
