@@ -49,23 +49,55 @@ def fail(tool: str, error: BaseException, stream: Optional[TextIO] = None) -> in
     return 1
 
 
+class _Held:
+    """How deep inside :func:`interrupts_held` the program is, and a signal that waits."""
+
+    depth = 0
+    pending = False
+
+
 @contextmanager
 def sigterm_as_interrupt() -> Iterator[None]:
     """
-    While inside, make SIGTERM raise ``KeyboardInterrupt``, as Ctrl-C does.
+    While inside, make SIGTERM raise ``KeyboardInterrupt``, as Ctrl-C (SIGINT) does.
 
     So a tool stopped by a supervisor cleans up as after Ctrl-C (staged output removed, the
-    replay's node stopped) instead of dying where it stands. The previous handler returns
-    on the way out.
+    replay's node stopped) instead of dying where it stands. Both signals wait while
+    :func:`interrupts_held`. The previous handlers return on the way out.
     """
-    previous = signal.signal(signal.SIGTERM, _interrupt)
+    previous = {sig: signal.signal(sig, _interrupt) for sig in (signal.SIGINT, signal.SIGTERM)}
     try:
         yield
     finally:
-        signal.signal(signal.SIGTERM, previous)
+        for sig, handler in previous.items():
+            signal.signal(sig, handler)
+
+
+@contextmanager
+def interrupts_held() -> Iterator[None]:
+    """
+    Hold back the ``KeyboardInterrupt`` of a signal until the block is left.
+
+    For code that must not be cut anywhere: a signal's exception lands between any two
+    bytecodes, and inside an rclpy executor step it can fall between the creation of a
+    callback's coroutine and its ``await`` (Python then warns ``coroutine
+    'await_or_execute' was never awaited``) or leave an entity marked as being executed.
+    Outside :func:`sigterm_as_interrupt` (the default SIGINT handler) nothing is held.
+    """
+    _Held.depth += 1
+    try:
+        yield
+    finally:
+        _Held.depth -= 1
+        if not _Held.depth and _Held.pending:
+            _Held.pending = False
+            raise KeyboardInterrupt
 
 
 def _interrupt(signum: int, frame: Any) -> None:
+    if _Held.depth:
+        _Held.pending = True
+        return
     raise KeyboardInterrupt
 
 

@@ -44,8 +44,8 @@ from rclpy.parameter import Parameter, parameter_value_to_python
 from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy
 from rclpy.signals import SignalHandlerOptions
 from tire_force_node.bag import topics
-from tire_force_node.bag.errors import (BagError, fail, interrupted, sigterm_as_interrupt,
-                                        ToolError, warn)
+from tire_force_node.bag.errors import (BagError, fail, interrupted, interrupts_held,
+                                        sigterm_as_interrupt, ToolError, warn)
 from tire_force_node.bag.options import finite, namespace, node_name, ToolParser
 from tire_force_node.bag.progress import progress
 from tire_force_node.bag.store import (atomic_directory, BagReader, BagWriter,
@@ -289,8 +289,9 @@ class Player:
                 and all(s.get_publisher_count() > 0 for s in self.subscriptions))
 
     def spin(self, seconds: float = SPIN_S) -> None:
-        """Process callbacks for up to ``seconds``."""
-        self.executor.spin_once(timeout_sec=seconds)
+        """Process callbacks for up to ``seconds``; a Ctrl-C or SIGTERM waits until after."""
+        with interrupts_held():
+            self.executor.spin_once(timeout_sec=seconds)
 
     def wait_for(self, predicate: Any, timeout_s: float, what: str,
                  node: Optional[NodeProcess] = None) -> None:
