@@ -56,10 +56,11 @@ def test_replay_with_a_model_switch_matches_the_library(tmp_path):
             model = make_model('magic_formula' if stamp < T0 + NS else 'dugoff')
             fx, fy, mz = model.forces(series.slip_ratio[k], series.slip_angle[k],
                                       series.normal_load[k], series.speed[k])
+            assert got.values['fz'][k] == max(series.normal_load[k], 0.0), \
+                _pairing_race(series, k, got.values['fz'][k])
             assert got.values['fx'][k] == pytest.approx(float(fx), rel=1e-12, abs=1e-9)
             assert got.values['fy'][k] == pytest.approx(float(fy), rel=1e-12, abs=1e-9)
             assert got.values['mz'][k] == pytest.approx(float(mz), rel=1e-12, abs=1e-9)
-            assert got.values['fz'][k] == max(series.normal_load[k], 0.0)
     with BagReader(out) as replayed, BagReader(bag) as original:  # copied as it was
         topic = '/rear_left/measured_force'
         assert list(replayed.messages([topic])) == list(original.messages([topic]))
@@ -72,6 +73,19 @@ def test_replay_with_a_model_switch_matches_the_library(tmp_path):
     for check in metrics['recorded_checks']:
         assert check['models'] == ['magic_formula', 'dugoff']
         assert check['compared'] == 100 and check['max_difference'] < 1e-9
+
+
+def _pairing_race(series, k, fz):
+    """Say which load a slip was answered with when it was not its own (the Fz published)."""
+    loads = {j: max(series.normal_load[j], 0.0) for j in (k - 1, k + 1)
+             if 0 <= j < len(series.normal_load)}
+    neighbour = [j for j, load in loads.items() if load == fz]
+    text = (f'{series.wheel} slip {k} (stamp {series.stamp[k]}) answered with Fz {fz} N, '
+            f'not its own {series.normal_load[k]} N')
+    if neighbour:
+        text += (f': the load of slip {neighbour[0]}, its neighbour. The node paired the slip '
+                 'with a load of another stamp: the pairing race (issue 11), not a model error')
+    return text
 
 
 @pytest.fixture
