@@ -13,13 +13,14 @@ import contextlib
 import json
 import signal
 
-from bag_test_utils import load, NS, run_tool, slip, speed, T0, write_messages
+from bag_test_utils import (load, NS, read_topic, run_tool, slip, speed, T0,
+                            write_messages)
 import numpy as np
 import pytest
 import rclpy
 from rclpy.signals import SignalHandlerOptions
 from tire_force_node import paper
-from tire_force_node.bag import replay, topics
+from tire_force_node.bag import decode, make_bag, replay, scenarios, topics
 from tire_force_node.bag.decode import TopicData
 from tire_force_node.bag.errors import interrupts_held, sigterm_as_interrupt
 from tire_force_node.bag.metrics import error_stats, linear_region, pure_slip_peaks
@@ -121,6 +122,24 @@ def test_the_replay_predicts_stale_slips_with_the_nodes_inclusive_timeout():
               replay.Group(T0 + 100 * MS + 1, [slips[1]])]
     replay.expected_answers(groups, 0.1)
     assert [(s.value is not None, s.stale) for s in slips] == [(True, False), (False, True)]
+
+
+def test_make_bag_noise_follows_its_seed(tmp_path):
+    series = scenarios.drive(topics.DEFAULT_WHEELS, 20.0, 1.0, seed=3)
+
+    def measured(name, seed, noise=40.0):
+        make_bag.write_bag(tmp_path / name, series, 'sqlite3', measured='dugoff', noise=noise,
+                           seed=seed)
+        with BagReader(tmp_path / name) as bag:
+            return read_topic(bag, '/front_left/measured_force', decode.KINDS['force'])
+
+    exact = measured('exact', 0, noise=0.0)
+    runs = {name: measured(name, seed) for name, seed in (('a', 1), ('b', 1), ('c', 2))}
+    for component in ('fx', 'fy'):
+        noise = {k: v.values[component] - exact.values[component] for k, v in runs.items()}
+        np.testing.assert_array_equal(noise['a'], noise['b'])  # same seed, same noise
+        assert not np.allclose(noise['a'], noise['c'])  # another seed, other noise
+        assert 20.0 < float(np.std(noise['c'])) < 60.0  # --noise 40 N
 
 
 # --- interrupts never cut an rclpy executor step ------------------------------------------

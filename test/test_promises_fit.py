@@ -81,6 +81,9 @@ def test_default_bounds_are_the_declared_range_or_start_plus_minus_ten_times():
     assert default_bounds(specs['cornering_stiffness'], 26000.0) == (0.0, 286000.0)
     # Unbounded both ways: start -+ 10 |start|.
     assert default_bounds(specs['gx_quadratic'], 1.15) == pytest.approx((-10.35, 12.65))
+    # A negative start: the span is 10 |start| on both sides, within the declared (.., 1].
+    fixed = {s.name: s for s in make_model('magic_formula').PARAMETERS}
+    assert default_bounds(fixed['ey'], -0.709) == pytest.approx((-7.799, 1.0))
     # A one-sided bound keeps the other side's default.
     model = make_model('modified_dugoff')
     lower, upper = resolve_bounds(model, ['gx_linear', 'mu0'],

@@ -135,9 +135,13 @@ def test_each_numeric_parameter_refuses_values_outside_its_range(name, spec):
             with pytest.raises(ValueError) as info:
                 cls(**{spec.name: value})
             assert spec.name in str(info.value) and spec.range_text() in str(info.value)
-        if inclusive and not (name == 'mf61' and spec.name == 'pressure' and end > 0.0):
-            # An inclusive end is allowed (mf61's upper pressure is the file's to refuse).
-            assert cls(**{spec.name: end}).parameters[spec.name] == end
+        if inclusive:
+            # An inclusive end passes the range check (a model may still refuse it for
+            # another reason: mf61's pressure above its file's PRESMAX).
+            try:
+                assert cls(**{spec.name: end}).parameters[spec.name] == end
+            except ValueError as error:
+                assert spec.range_text() not in str(error), error
     for bad in (math.nan, math.inf, -math.inf):
         with pytest.raises(ValueError, match=spec.name):
             cls(**{spec.name: bad})
@@ -225,3 +229,14 @@ def test_mf61_trail_carries_cos_alpha_prime_at_large_slip_angles(tmp_path, alpha
     assert abs(fy) > 500.0
     # cos(alpha') = Vcx / |Vc| = cos(alpha) in steady state: 0.54 at 1 rad, 0.36 at 1.2 rad.
     assert mz == pytest.approx(-r0 * 0.12 * math.cos(alpha) * fy, rel=1e-6)
+
+
+@pytest.mark.parametrize('alpha', [0.3, 1.0, -1.2])
+def test_mf61_residual_torque_carries_cos_alpha(tmp_path, alpha):
+    # No trail (QDZ1 = QDZ2 = 0), no Fx lever, a flat residual curve (QBZ9 = QBZ10 = 0):
+    # at kappa = 0, gamma = 0, Fz = FNOMIN, nominal pressure Mz = Mzr = Dr
+    # = Fz R0 QDZ6 LRES LMUY cos(alpha).
+    changes = dict.fromkeys(('QDZ1', 'QDZ2', 'QBZ9', 'QBZ10', 'SSZ1', 'SSZ2'), '0')
+    path = edited_tir(tmp_path, {**changes, 'QDZ6': '0.01'}, name='residual.tir')
+    mz = float(make_model('mf61', tir_file=str(path)).forces(0.0, alpha, 4000.0, 20.0).mz)
+    assert mz == pytest.approx(4000.0 * 0.3135 * 0.01 * math.cos(alpha), rel=1e-9)

@@ -22,8 +22,8 @@ from rclpy.serialization import serialize_message
 from tire_force_node.messages import conversion
 from tire_force_node.models import make_model, MAX_SLIP_ANGLE, MODEL_NAMES
 from tire_force_node.node import TireForceNode
-from tire_force_node.node.diagnostics import (PROBLEM_COUNTERS, wheel_level, wheel_status,
-                                              WheelCounters)
+from tire_force_node.node.diagnostics import (PROBLEM_COUNTERS, Throttle, wheel_level,
+                                              wheel_status, WheelCounters)
 from tire_force_node.node.parameters import ParameterTable
 
 pytestmark = pytest.mark.ros
@@ -340,6 +340,9 @@ def test_missing_inputs_are_an_error_named_since_start_or_in_the_period():
         DiagnosticStatus.ERROR, 'no slip input since start')
     assert wheel_level(counters(slip=3, load=4), counters(slip=3, load=1)) == (
         DiagnosticStatus.ERROR, 'no slip input in the period')
+    # Neither topic in the period, one of them never: 'in the period', not 'since start'.
+    assert wheel_level(counters(load=5), counters(load=5)) == (
+        DiagnosticStatus.ERROR, 'no slip and no load input in the period')
     # ERROR wins over a problem in the same period.
     assert wheel_level(counters(slip=5, load=1, stale=5), counters(slip=0, load=1))[0] == \
         DiagnosticStatus.ERROR
@@ -372,3 +375,12 @@ def test_status_values_are_rates_over_the_period_and_totals_since_start():
         'rejected_slip': '1', 'rejected_load': '2', 'rejected_velocity': '3',
         'model_errors': '4', 'clamped': '5', 'airborne': '6', 'last_problem': 'why',
         'mismatched_peers': '2', 'mismatches': 'a | b'}
+
+
+def test_the_log_throttle_lets_one_line_through_per_period_and_counts_the_rest():
+    throttle = Throttle(5.0)
+    assert throttle.ready('w/stale', 100.0) == (True, 0)
+    assert [throttle.ready('w/stale', t) for t in (101.0, 104.9)] == [(False, 0)] * 2
+    assert throttle.ready('v/stale', 101.0) == (True, 0)  # another wheel: its own key
+    assert throttle.ready('w/stale', 105.0) == (True, 2)  # the number suppressed meanwhile
+    assert throttle.ready('w/stale', 110.5) == (True, 0)
