@@ -15,6 +15,8 @@ import numpy as np
 import pytest
 from tire_force_node.models import make_model, MAX_SLIP_ANGLE, MODEL_CLASSES, MODEL_NAMES
 
+#: Models evaluated from a .tir file.
+TIR_MODELS = [name for name in MODEL_NAMES if name.startswith('mf')]
 #: Models whose aligning torque is not identically zero.
 WITH_MZ = [name for name in MODEL_NAMES if name not in ('dugoff', 'modified_dugoff')]
 
@@ -66,14 +68,21 @@ def test_positive_camber_gives_negative_fy_for_the_car_tyre():
 # --- clamps, load and speed --------------------------------------------------------------
 
 @pytest.mark.parametrize('name', MODEL_NAMES)
-def test_slip_ratio_below_minus_one_is_the_locked_wheel(name):
+def test_slip_ratio_below_the_floor_is_the_floor(name):
+    # -1, the locked wheel, for the models of the sign table; a .tir model's floor is its
+    # file's KPUMIN (below -1 the wheel spins backwards, docs/tir_models.md).
     model = make_model(name)
+    floor = type(model).SLIP_RATIO_FLOOR
+    lowest = floor if math.isfinite(floor) else model.coefficients['KPUMIN']
+    assert lowest == -1.0 or name in TIR_MODELS
     for alpha in (0.0, 0.05):
-        locked = model.forces(-1.0, alpha, 4000.0)
-        for kappa in (-1.5, -7.0):
-            np.testing.assert_array_equal(model.forces(kappa, alpha, 4000.0), locked)
-    # Just above -1 is not clamped: the locked value is not used there.
-    assert model.clamp_counts(np.array([-1.0, -0.999, -1.001]), 0.0, 4000.0)['slip_ratio'] == 1
+        locked = model.forces(lowest, alpha, 4000.0)
+        for below in (0.5, 6.0):
+            np.testing.assert_array_equal(model.forces(lowest - below, alpha, 4000.0), locked)
+    # Just above the floor is not clamped: the floor's value is not used there.
+    assert model.forces(lowest + 0.01, 0.0, 4000.0).fx != model.forces(lowest, 0.0, 4000.0).fx
+    counts = model.clamp_counts(np.array([lowest, lowest + 1e-3, lowest - 1e-3]), 0.0, 4000.0)
+    assert counts['slip_ratio'] == 1
 
 
 @pytest.mark.parametrize('name', MODEL_NAMES)
@@ -185,7 +194,6 @@ def test_fixed_set_friction_scale_scales_each_peak_not_the_slip_stiffness(scale)
 def test_mf61_pressure_zero_is_the_files_inflpres_not_nompres(tmp_path):
     path = edited_tir(tmp_path, {'INFLPRES': '260000'})  # NOMPRES stays 220000
     at_zero = make_model('mf61', tir_file=str(path))
-    assert at_zero.settings.pressure == 260000.0
     inputs = (np.array([-0.1, 0.05, 0.0]), np.array([0.02, -0.05, 0.1]), 4500.0)
     np.testing.assert_array_equal(at_zero.forces(*inputs),
                                   at_zero.with_parameters(pressure=260000.0).forces(*inputs))
@@ -201,7 +209,7 @@ def test_mf61_pressure_outside_the_files_range_is_refused(tmp_path):
         make_model('mf61', tir_file=str(path), pressure=149000.0)
     with pytest.raises(ValueError, match='PRESMAX'):
         make_model('mf61', tir_file=str(path), pressure=300001.0)
-    assert make_model('mf61', tir_file=str(path), pressure=300000.0).settings.pressure == \
+    assert make_model('mf61', tir_file=str(path), pressure=300000.0).parameters['pressure'] == \
         300000.0
 
 
