@@ -51,14 +51,23 @@ class ErrorSums:
                    float(max(error.max(), -error.min())), float(error[peak]),
                    float(reference[peak]))
 
+    @property
+    def rmse(self) -> float:
+        """Return the root mean square error (NaN without samples)."""
+        return math.sqrt(self.sum_squares / self.count) if self.count else math.nan
+
     def as_dict(self) -> Dict[str, float]:
         """Return count, rmse, max_error, error_at_peak and reference_peak by name."""
-        rmse = math.sqrt(self.sum_squares / self.count) if self.count else math.nan
-        return {'count': self.count, 'rmse': rmse, 'max_error': self.max_error,
+        return {'count': self.count, 'rmse': self.rmse, 'max_error': self.max_error,
                 'error_at_peak': self.error_at_peak, 'reference_peak': self.reference_peak}
 
 
 EMPTY = ErrorSums(0, 0.0, math.nan, math.nan, math.nan)
+
+
+def error_stats(model: np.ndarray, reference: np.ndarray) -> ErrorSums:
+    """Return the errors of ``model`` against ``reference`` (``ErrorSums.of``)."""
+    return ErrorSums.of(model, reference)
 
 
 def merge(parts: Iterable[ErrorSums]) -> ErrorSums:
