@@ -154,9 +154,9 @@ def test_fit_reads_many_bags_alike_and_names_a_failing_one(drive_bags, tmp_path,
 def test_error_sums_merge_in_any_order():
     rng = np.random.default_rng(3)
     parts = [(rng.normal(0, 50, n), rng.normal(0, 3000, n)) for n in (5, 17, 1, 40)]
-    sums = [metrics.ErrorSums.of(m, r) for m, r in parts]
-    whole = metrics.ErrorSums.of(np.concatenate([m for m, _ in parts]),
-                                 np.concatenate([r for _, r in parts]))
+    sums = [metrics.error_stats(m, r) for m, r in parts]
+    whole = metrics.error_stats(np.concatenate([m for m, _ in parts]),
+                                np.concatenate([r for _, r in parts]))
     merged = [metrics.merge(order) for order in (sums, sums[::-1], sums[1:] + sums[:1])]
     assert merged[0] == merged[1] == merged[2]
     assert merged[0].count == whole.count

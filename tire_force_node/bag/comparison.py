@@ -24,7 +24,8 @@ from tire_force_node.bag import topics, truth
 from tire_force_node.bag.decimate import envelope, occupied_cells, SparseHistogram
 from tire_force_node.bag.decode import KINDS, read_topics, TOPIC_KINDS, TopicData
 from tire_force_node.bag.errors import BagError
-from tire_force_node.bag.metrics import component, COMPONENTS, ErrorSums, linear_region
+from tire_force_node.bag.metrics import (component, COMPONENTS, error_stats, ErrorSums,
+                                         linear_region)
 from tire_force_node.bag.peaks import PeakGrid, sample_grid
 from tire_force_node.bag.report import time_series_png
 from tire_force_node.bag.samples import match_stamps, pair_inputs, WheelSamples
@@ -301,8 +302,8 @@ def summarize(bag: BagInputs, models: Mapping[str, TireModel], reference: str,
                                    samples.camber, grids.get(label))
             linear[wheel, label] = int(np.count_nonzero(inside[has_ref]))
             for name in COMPONENTS:
-                sums[wheel, label, name] = ErrorSums.of(picked(component(forces, name)),
-                                                        picked(ref[name]))
+                sums[wheel, label, name] = error_stats(picked(component(forces, name)),
+                                                       picked(ref[name]))
             for f in ('fx', 'fy'):
                 errors[label, f].append(SparseHistogram.of(
                     picked(component(forces, f) - ref[f]), ERROR_BIN))

@@ -39,18 +39,6 @@ class ErrorSums:
     error_at_peak: float
     reference_peak: float
 
-    @classmethod
-    def of(cls, model: np.ndarray, reference: np.ndarray) -> 'ErrorSums':
-        """Return the sums of ``model`` against ``reference`` (same-shape arrays)."""
-        if model.size == 0:
-            return EMPTY
-        error = model - reference
-        peak = int(np.argmax(np.abs(reference)))
-        # einsum, not dot: no BLAS threads to wake for one sum.
-        return cls(int(model.size), float(np.einsum('i,i->', error, error)),
-                   float(max(error.max(), -error.min())), float(error[peak]),
-                   float(reference[peak]))
-
     @property
     def rmse(self) -> float:
         """Return the root mean square error (NaN without samples)."""
@@ -66,8 +54,15 @@ EMPTY = ErrorSums(0, 0.0, math.nan, math.nan, math.nan)
 
 
 def error_stats(model: np.ndarray, reference: np.ndarray) -> ErrorSums:
-    """Return the errors of ``model`` against ``reference`` (``ErrorSums.of``)."""
-    return ErrorSums.of(model, reference)
+    """Return the error sums of ``model`` against ``reference`` (same-shape arrays)."""
+    if model.size == 0:
+        return EMPTY
+    error = model - reference
+    peak = int(np.argmax(np.abs(reference)))
+    # einsum, not dot: no BLAS threads to wake for one sum.
+    return ErrorSums(int(model.size), float(np.einsum('i,i->', error, error)),
+                     float(max(error.max(), -error.min())), float(error[peak]),
+                     float(reference[peak]))
 
 
 def merge(parts: Iterable[ErrorSums]) -> ErrorSums:
