@@ -27,7 +27,8 @@ def model_class(name: str) -> Type[TireModel]:
     try:
         return MODEL_CLASSES[name]
     except (KeyError, TypeError):
-        raise ValueError(f'unknown tire model {name!r}; valid models: '
+        shown = repr(name) if len(repr(name)) <= 42 else f'{repr(name)[:40]}...'
+        raise ValueError(f'unknown tire model {shown}; valid models: '
                          f'{", ".join(MODEL_NAMES)}') from None
 
 

@@ -67,14 +67,14 @@ class Parameter:
         """Return ``value`` converted to this parameter's type, or raise ``ValueError``."""
         if self.kind == 'string':
             if not isinstance(value, str):
-                raise ValueError(f'{self.name} must be a string, got {value!r}')
+                raise ValueError(f'{self.name} must be a string, got {_quote(value)}')
             if self.choices and value not in self.choices:
-                raise ValueError(f'{self.name} must be {self.range_text()}, got {value!r}')
+                raise ValueError(f'{self.name} must be {self.range_text()}, got {_quote(value)}')
             return value
         if isinstance(value, bool) or not isinstance(value, (int, float, np.floating,
                                                              np.integer)):
             raise ValueError(f'{self.name} must be a number in {self.range_text()}, '
-                             f'got {value!r}')
+                             f'got {_quote(value)}')
         number = float(value)
         low_ok = number >= self.minimum if self.minimum_inclusive else number > self.minimum
         high_ok = number <= self.maximum if self.maximum_inclusive else number < self.maximum
@@ -83,6 +83,12 @@ class Parameter:
             raise ValueError(f'{self.name} must be in {self.range_text()}{unit}, '
                              f'got {value!r}')
         return number
+
+
+def _quote(value: Any) -> str:
+    """Return ``repr(value)`` cut to a few dozen characters: reasons echo user input."""
+    text = repr(value)
+    return text if len(text) <= 42 else f'{text[:40]}... ({len(text)} characters)'
 
 
 def _fmt(number: float) -> str:

@@ -148,7 +148,7 @@ def _fittyp(tir: TirFile) -> int:
     entry = tir.entry('FITTYP')
     if entry is None:
         fmt = tir.entry('PROPERTY_FILE_FORMAT')
-        hint = (f'; PROPERTY_FILE_FORMAT {fmt.value!r} (line {fmt.line}) files are not '
+        hint = (f'; PROPERTY_FILE_FORMAT {str(fmt.value)[:40]!r} (line {fmt.line}) files are not '
                 f'MF 6.1/6.2' if fmt is not None else '')
         raise tir.missing('FITTYP', 'MODEL', f'missing required entry{hint}')
     number = tir.number('FITTYP')
@@ -167,7 +167,7 @@ def _check(c: Coefficients) -> None:
         raise TirFileError(c.path, c.line_of(key), key, reason)
 
     if c.tyre_side not in ('LEFT', 'RIGHT'):
-        fail('TYRESIDE', f'must be LEFT or RIGHT, got {c.tyre_side!r}')
+        fail('TYRESIDE', f'must be LEFT or RIGHT, got {c.tyre_side[:40]!r}')
     for key in _POSITIVE:
         if not c[key] > 0.0:
             fail(key, f'must be > 0, got {c[key]:g}')

@@ -27,6 +27,8 @@ from tire_force_node.models.mf61.equations import evaluate, Outputs, Settings
 DATA_DIR = Path(__file__).resolve().parents[2] / 'data'
 #: The shipped passenger-car file used by default.
 DEFAULT_TIR_FILE = 'car_205_60R15.tir'
+#: Longest ``tir_file`` value, characters (PATH_MAX of Linux).
+MAX_PATH_CHARS = 4096
 
 
 class FullResult(NamedTuple):
@@ -48,9 +50,16 @@ def resolve_tir_path(name: str) -> Path:
     :data:`DATA_DIR`; anything else is a path, absolute or relative to the current folder
     (write ``./name.tir`` for a local file named like a shipped one).
     """
-    path = Path(name).expanduser()
-    if path.name == name and (DATA_DIR / name).is_file():
-        return DATA_DIR / name
+    if len(name) > MAX_PATH_CHARS or '\0' in name:
+        raise ValueError(f'tir_file: a path of at most {MAX_PATH_CHARS} characters without '
+                         f'NUL is needed, got {len(name)} characters')
+    try:
+        path = Path(name).expanduser()
+        if path.name == name and (DATA_DIR / name).is_file():
+            return DATA_DIR / name
+    except (OSError, RuntimeError) as error:  # an unknown ~user, a name too long, ...
+        why = error.strerror if isinstance(error, OSError) and error.strerror else error
+        raise ValueError(f'tir_file: cannot use {name[:40]!r}: {str(why)[:80]}') from None
     return path
 
 

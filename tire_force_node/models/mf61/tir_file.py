@@ -21,14 +21,19 @@ line and the key.
 from __future__ import annotations
 
 from dataclasses import dataclass
+import errno
 import math
+import os
 from pathlib import Path
 import re
+import stat
 from typing import Dict, List, Mapping, Optional, Tuple, Union
 
 _SECTION = re.compile(r'^\[\s*([A-Za-z0-9_]+)\s*\]$')
 _KEY = re.compile(r'^[A-Za-z_][A-Za-z0-9_]*$')
 _COMMENT_START = ('$', '!')
+#: Largest file :func:`read_tir` reads, bytes (the shipped and corpus files are < 100 kB).
+MAX_FILE_BYTES = 4 * 1024 * 1024
 
 #: SI factor of each unit name accepted in ``[UNITS]``, per quantity.
 UNIT_FACTORS: Dict[str, Dict[str, float]] = {
@@ -61,7 +66,7 @@ class TirFileError(ValueError):
         self.key = key
         self.reason = reason
         where = f'{path}:{line}' if line is not None else path
-        what = f' {key}:' if key else ''
+        what = f' {key[:40]}:' if key else ''
         super().__init__(f'{where}:{what} {reason}')
 
 
@@ -124,7 +129,7 @@ class TirFile:
             raise self.missing(key, section, 'missing required coefficient')
         if entry.quoted or not isinstance(entry.value, float):
             raise TirFileError(self.path, entry.line, entry.key,
-                               f'expected a number, got {entry.value!r}')
+                               f'expected a number, got {str(entry.value)[:40]!r}')
         length, force, time = dimension
         factor = (self.unit_factors['LENGTH'] ** length * self.unit_factors['FORCE'] ** force
                   * self.unit_factors['TIME'] ** time)
@@ -149,14 +154,46 @@ class TirFile:
 
 
 def read_tir(path: Union[str, Path]) -> TirFile:
-    """Read and parse the ``.tir`` file at ``path``; raise :class:`TirFileError`."""
+    """
+    Read and parse the ``.tir`` file at ``path``; raise :class:`TirFileError`.
+
+    Only a regular file of at most :data:`MAX_FILE_BYTES` is read, opened without blocking
+    (a FIFO or a device never holds the caller up), and a file whose first line that is not
+    a comment is no ``[SECTION]`` header is refused without quoting any of it.
+    """
     name = str(path)
     try:
-        text = Path(path).read_text(encoding='utf-8', errors='replace')
+        data = _read_regular_file(name)
     except OSError as error:
-        raise TirFileError(name, None, None,
-                           f'cannot read tyre property file: {error.strerror}') from None
+        raise TirFileError(name, None, None, f'cannot read tyre property file: '
+                           f'{error.strerror or error}') from None
+    text = data.decode('utf-8', errors='replace')
+    first = next((line.strip() for line in text.splitlines()
+                  if line.strip() and not line.strip().startswith(_COMMENT_START)), '')
+    if not first.startswith('['):
+        raise TirFileError(name, None, None, 'not a tyre property file: the first line '
+                           'that is not a comment is no [SECTION] header')
     return parse_tir(text, name)
+
+
+def _read_regular_file(name: str) -> bytes:
+    """Return the bytes of regular file ``name``; ``OSError`` for anything else."""
+    descriptor = os.open(name, os.O_RDONLY | os.O_NONBLOCK | os.O_NOCTTY)
+    try:
+        info = os.fstat(descriptor)
+        if not stat.S_ISREG(info.st_mode):
+            raise OSError(errno.EINVAL, 'not a regular file')
+        if info.st_size > MAX_FILE_BYTES:
+            raise OSError(errno.EFBIG, f'{info.st_size} bytes, more than the '
+                          f'{MAX_FILE_BYTES} a tyre property file may have')
+        with os.fdopen(descriptor, 'rb', closefd=False) as stream:
+            data = stream.read(MAX_FILE_BYTES + 1)
+        if len(data) > MAX_FILE_BYTES:  # grew since fstat
+            raise OSError(errno.EFBIG, f'more than the {MAX_FILE_BYTES} bytes a tyre '
+                          'property file may have')
+        return data
+    finally:
+        os.close(descriptor)
 
 
 def parse_tir(text: str, path: str = '<string>') -> TirFile:
@@ -181,7 +218,7 @@ def parse_tir(text: str, path: str = '<string>') -> TirFile:
             continue
         if not section:
             raise TirFileError(path, number, None,
-                               f'{line[:40]!r} before the first [SECTION] header')
+                               'text before the first [SECTION] header')
         if line.startswith('{'):
             in_table = True
             tables.setdefault(section, [])
@@ -191,7 +228,7 @@ def parse_tir(text: str, path: str = '<string>') -> TirFile:
                 tables[section].append(_table_row(path, number, line))
                 continue
             first = line.split()[0]
-            raise TirFileError(path, number, first if _KEY.match(first) else None,
+            raise TirFileError(path, number, first[:40] if _KEY.match(first) else None,
                                f'malformed line {line[:40]!r}: expected KEY = value, '
                                f'a [SECTION] or a comment')
         in_table = False
@@ -231,14 +268,15 @@ def _entry(path: str, number: int, section: str, line: str) -> TirEntry:
     key_text, _, rest = line.partition('=')
     key = key_text.strip().upper()
     if not _KEY.match(key):
-        raise TirFileError(path, number, key_text.strip() or None,
-                           f'malformed key {key_text.strip()!r}')
+        raise TirFileError(path, number, key_text.strip()[:40] or None,
+                           f'malformed key {key_text.strip()[:40]!r}')
     value_text = rest.strip()
     if value_text[:1] in ("'", '"'):
         quote = value_text[0]
         end = value_text.find(quote, 1)
         if end < 0:
-            raise TirFileError(path, number, key, f'unterminated quoted string {value_text!r}')
+            raise TirFileError(path, number, key,
+                               f'unterminated quoted string {value_text[:40]!r}')
         trailing = value_text[end + 1:].strip()
         if trailing and not trailing.startswith(_COMMENT_START):
             raise TirFileError(path, number, key,
@@ -278,7 +316,7 @@ def _unit_factors(path: str, units: Mapping[str, TirEntry]) -> Dict[str, float]:
         name = str(entry.value).strip().lower()
         if name not in UNIT_FACTORS[key]:
             raise TirFileError(path, entry.line, key,
-                               f'unsupported unit {entry.value!r}; supported: '
+                               f'unsupported unit {str(entry.value)[:40]!r}; supported: '
                                f'{", ".join(sorted(UNIT_FACTORS[key]))}')
         factors[key] = UNIT_FACTORS[key][name]
     return factors
