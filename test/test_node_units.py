@@ -16,7 +16,8 @@ from tire_force_node.models import make_model, MODEL_CLASSES, MODEL_NAMES
 from tire_force_node.node import arguments as node_arguments, config_file
 from tire_force_node.node.diagnostics import Throttle, wheel_level, wheel_status, WheelCounters
 from tire_force_node.node.parameters import (check_wheels, DEFAULT_WHEELS, frame_id_name,
-                                             model_parameter_descriptor, NODE_SETTINGS,
+                                             model_parameter_descriptor, model_range_text,
+                                             MODEL_VALUE_LIMIT, NODE_SETTINGS,
                                              ParameterTable, setting_descriptor)
 from tire_force_node.node.wheel_inputs import WheelInputs
 import yaml
@@ -43,21 +44,21 @@ def test_every_model_parameter_has_a_ros_name_and_descriptor(table):
         for spec in cls.PARAMETERS:
             descriptor = declared[f'{model}.{spec.name}']
             assert spec.description in descriptor.description
-            assert spec.range_text() in descriptor.description
+            assert model_range_text(spec) in descriptor.description
             if spec.unit:
                 assert f'unit: {spec.unit}' in descriptor.description
             if spec.kind == 'string':
                 assert all(choice in descriptor.description for choice in spec.choices)
                 assert not descriptor.floating_point_range
-            elif math.isfinite(spec.minimum) or math.isfinite(spec.maximum):
-                (fp_range,) = descriptor.floating_point_range
-                if math.isfinite(spec.minimum):
-                    assert fp_range.from_value == spec.minimum
-                if math.isfinite(spec.maximum):
-                    assert fp_range.to_value == spec.maximum
-                assert fp_range.from_value < fp_range.to_value
             else:
-                assert not descriptor.floating_point_range
+                # Every number has a finite range, the spec's where it is finite.
+                (fp_range,) = descriptor.floating_point_range
+                assert fp_range.from_value == (spec.minimum if math.isfinite(spec.minimum)
+                                               else -MODEL_VALUE_LIMIT)
+                assert fp_range.to_value == (spec.maximum if math.isfinite(spec.maximum)
+                                             else MODEL_VALUE_LIMIT)
+                assert fp_range.from_value < fp_range.to_value
+                assert 'inf' not in model_range_text(spec)
 
 
 def test_node_settings_descriptors_state_their_range_and_choices():
@@ -109,7 +110,7 @@ def test_a_bad_value_rejects_the_whole_change_and_names_it(table, state):
 
 @pytest.mark.parametrize('changes, match', [
     ({'model': 'pacejka96'}, 'valid models: ' + ', '.join(MODEL_NAMES)),
-    ({'speed': -1.0}, r'speed: .*\[0, inf\]'),
+    ({'speed': -1.0}, r'speed: .*\[0, 150\]'),
     ({'load_timeout': math.nan}, 'load_timeout'),
     ({'front_left.frame_id': ''}, 'front_left.frame_id'),
     ({'magic_formula.coefficients': 'tabular'}, 'magic_formula.coefficients'),
@@ -133,6 +134,9 @@ def test_string_parameters_are_generic(monkeypatch):
         def _check_consistency(self):
             if not self._params['source'].endswith('.txt'):
                 raise ValueError(f'source {self._params["source"]!r} is not a .txt file')
+
+        def _evaluate(self, inputs):
+            return (0.0 * inputs.slip_ratio,) * 3
 
     monkeypatch.setitem(MODEL_CLASSES, 'file_model', FileModel)
     table = ParameterTable(DEFAULT_WHEELS)
@@ -168,12 +172,14 @@ def test_fresh_load_by_header_stamps():
     assert inputs.fresh_load(10 * NS, 0, timeout) is None  # no load yet
     inputs.set_load(10 * NS - 50_000_000, 123, 4000.0)  # 9.95 s, 0.05 s before the slip
     assert inputs.fresh_load(10 * NS, 999 * NS, timeout) == 4000.0  # arrival ignored
-    inputs.set_load(10 * NS - timeout, 0, 3000.0)  # exactly the timeout apart: fresh
-    assert inputs.fresh_load(10 * NS, 0, timeout) == 3000.0
-    inputs.set_load(10 * NS - timeout - 1, 0, 3000.0)  # 1 ns more: stale
-    assert inputs.fresh_load(10 * NS, 0, timeout) is None
-    inputs.set_load(10 * NS + 50_000_000, 0, 2000.0)  # a load stamped after the slip
-    assert inputs.fresh_load(10 * NS, 0, timeout) == 2000.0
+    fresh = WheelInputs()
+    fresh.set_load(10 * NS - timeout, 0, 3000.0)  # exactly the timeout apart: fresh
+    assert fresh.fresh_load(10 * NS, 0, timeout) == 3000.0
+    fresh = WheelInputs()
+    fresh.set_load(10 * NS - timeout - 1, 0, 3000.0)  # 1 ns more: stale
+    assert fresh.fresh_load(10 * NS, 0, timeout) is None
+    fresh.set_load(10 * NS + 50_000_000, 0, 2000.0)  # stamped after the slip: not used
+    assert fresh.fresh_load(10 * NS, 0, timeout) is None
 
 
 def test_fresh_load_by_arrival_when_a_stamp_is_zero():
@@ -199,7 +205,7 @@ def test_fresh_speed_by_stamps_and_by_arrival():
     inputs.set_speed(10 * NS - timeout, 999 * NS, 0.0)  # exactly 0.5 s before: fresh
     assert inputs.fresh_speed(10 * NS, 0, timeout) == 0.0  # a speed of 0 is a speed
     assert inputs.fresh_speed(10 * NS + 1, 0, timeout) is None  # 1 ns more: stale
-    assert inputs.fresh_speed(10 * NS - 2 * timeout, 0, timeout) == 0.0  # slip before it
+    assert inputs.fresh_speed(10 * NS - 2 * timeout, 0, timeout) is None  # slip before it
     inputs.set_speed(0, 5 * NS, 12.0)  # unstamped, arrived at 5 s
     assert inputs.fresh_speed(10 * NS, 5 * NS + 400_000_000, timeout) == 12.0
     assert inputs.fresh_speed(10 * NS, 5 * NS + 600_000_000, timeout) is None

@@ -30,6 +30,9 @@ _HEAD = {kind: struct.Struct(order + 'iII') for kind, order in _BYTE_ORDER.items
 _ENCAPSULATION = 4
 _HEAD_SIZE = 12  # sec, nanosec, string length
 _MAX_FRAMES = 64
+#: Longest frame_id read, bytes with its NUL: a TF frame name is short, and a message with a
+#: longer one is refused before its string is looked at.
+MAX_FRAME_ID_BYTES = 256
 
 
 class UnsupportedEncoding(ValueError):
@@ -54,6 +57,9 @@ def read_stamped(data: bytes, first: int, count: int) -> Tuple[int, int, Tuple[f
     if len(data) < _ENCAPSULATION + _HEAD_SIZE:
         raise MalformedMessage(f'{len(data)} bytes: too short for a std_msgs/Header')
     sec, nanosec, length = head.unpack_from(data, _ENCAPSULATION)
+    if length > MAX_FRAME_ID_BYTES:
+        raise MalformedMessage(f'a frame_id of {length} bytes: longer than the '
+                               f'{MAX_FRAME_ID_BYTES} bytes allowed')
     start = _fields_offset(length) + 8 * first
     if length == 0 or start + 8 * count > len(data):
         raise MalformedMessage(f'{len(data)} bytes with a frame_id of {length} bytes: '

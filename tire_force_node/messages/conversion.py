@@ -61,7 +61,15 @@ class SlipInput:
 
 
 def stamp_ns(header: Any) -> int:
-    """Return a header's stamp in integer nanoseconds; raise ``InputError`` if negative."""
+    """
+    Return a header's stamp in integer nanoseconds.
+
+    Raises ``InputError`` for a negative stamp and for a frame_id longer than the node
+    reads (``cdr.MAX_FRAME_ID_BYTES`` with its NUL), as the serialized readers do.
+    """
+    if len(header.frame_id.encode()) + 1 > cdr.MAX_FRAME_ID_BYTES:
+        raise InputError(f'malformed message: a frame_id of {len(header.frame_id)} '
+                         f'characters: longer than the {cdr.MAX_FRAME_ID_BYTES} bytes allowed')
     return _stamp_ns(int(header.stamp.sec), int(header.stamp.nanosec))
 
 

@@ -19,11 +19,12 @@ from __future__ import annotations
 from dataclasses import dataclass
 import math
 import re
-import sys
 from typing import Any, Dict, Iterator, Mapping, Optional, Sequence, Tuple
 
 from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor
 
+import numpy as np
+from tire_force_node.common.text import quote
 from tire_force_node.models import model_class, MODEL_CLASSES, MODEL_NAMES
 from tire_force_node.models.base import Parameter, TireModel
 
@@ -34,8 +35,28 @@ NS_PER_S = 1_000_000_000
 WHEEL_NAME = re.compile(r'^[A-Za-z][A-Za-z0-9_]*$')
 #: Parameter under each wheel's name giving the frame_id of its outputs.
 FRAME_ID = 'frame_id'
-# Descriptor ranges must be finite numbers; an open end of a spec range becomes this.
-_FLOAT_MAX = sys.float_info.max
+#: Largest load_timeout and velocity_timeout, s (a day; their ns must fit an integer).
+MAX_TIMEOUT_S = 86400.0
+#: Largest input_depth and output_depth, messages: a queue's memory is depth x message size.
+MAX_DEPTH = 1000
+#: Bound of a model parameter whose spec range has an open (infinite) end: the node keeps
+#: every number finite and far from overflow in the equations.
+MODEL_VALUE_LIMIT = 1.0e9
+#: Longest string parameter value, characters (a path: PATH_MAX).
+MAX_STRING_CHARS = 4096
+#: Longest W.frame_id, characters; it is copied into every output message.
+MAX_FRAME_ID_CHARS = 256
+#: A TF frame name: segments of letters, digits and _ (not starting with a digit) joined
+#: by /, no leading / (tf2 refuses one), no empty segment.
+FRAME_NAME = re.compile(r'^[A-Za-z_][A-Za-z0-9_]*(/[A-Za-z_][A-Za-z0-9_]*)*$')
+#: Longest wheel name and most wheels: each wheel costs topics, parameters and a status.
+MAX_WHEEL_NAME_CHARS = 64
+MAX_WHEELS = 64
+#: Inputs (kappa, alpha rad, Fz N, u m/s, gamma rad) at which a new model must give finite
+#: forces: a set whose model fails there would fail for every message.
+PROBE_POINTS = ((0.0, -0.5, -0.1, 0.0, 0.1, 0.5, -1.0), (0.0, 0.1, 0.0, -0.05, 0.3, 0.0, 0.0),
+                (4000.0, 4000.0, 1000.0, 8000.0, 4000.0, 2000.0, 4000.0),
+                (15.0, 15.0, 5.0, 30.0, 0.5, 15.0, 15.0), (0.0, 0.0, 0.0, 0.02, -0.02, 0.0, 0.0))
 
 
 @dataclass(frozen=True)
@@ -69,16 +90,16 @@ NODE_SETTINGS: Tuple[Setting, ...] = (
     Setting('speed', 15.0,
             'Wheel-plane speed u in m/s used for a slip message when its wheel has no '
             'W/velocity within velocity_timeout of it (none yet, or only older ones)',
-            unit='m/s', minimum=0.0),
+            unit='m/s', minimum=0.0, maximum=150.0),
     Setting('load_timeout', 0.1,
             "Longest time in s between a slip message and its wheel's latest load (by header "
             'stamps; by arrival time when a stamp is zero); older loads make the slip stale',
-            unit='s', minimum=0.0),
+            unit='s', minimum=0.0, maximum=MAX_TIMEOUT_S),
     Setting('velocity_timeout', 0.5,
             "Longest time in s between a slip message and its wheel's latest W/velocity (by "
             'header stamps; by arrival time when a stamp is zero); with an older one the '
             'parameter speed is used and the slip counts as stale_velocity',
-            unit='s', minimum=0.0),
+            unit='s', minimum=0.0, maximum=MAX_TIMEOUT_S),
     Setting('batch_size', 2,
             'Most slip messages answered by one model call. Slips of different wheels wait '
             'until the batch holds batch_size (or one per wheel), a wheel sends its next '
@@ -93,13 +114,13 @@ NODE_SETTINGS: Tuple[Setting, ...] = (
             read_only=True, choices=('best_effort', 'reliable')),
     Setting('input_depth', 5, 'QoS history depth (keep last) of each input subscription, '
             'messages (read-only)', unit='messages', read_only=True, minimum=1,
-            maximum=100000),
+            maximum=MAX_DEPTH),
     Setting('output_reliability', 'reliable',
             'QoS reliability of the W/force publishers (read-only)', read_only=True,
             choices=('reliable', 'best_effort')),
     Setting('output_depth', 10, 'QoS history depth (keep last) of each output publisher, '
             'messages (read-only)', unit='messages', read_only=True, minimum=1,
-            maximum=100000),
+            maximum=MAX_DEPTH),
 )
 SETTINGS: Dict[str, Setting] = {s.name: s for s in NODE_SETTINGS}
 
@@ -131,8 +152,7 @@ def setting_descriptor(setting: Setting) -> ParameterDescriptor:
         descriptor.additional_constraints = _range_text(setting.minimum, setting.maximum)
     elif isinstance(setting.default, float):
         descriptor.floating_point_range = [FloatingPointRange(
-            from_value=-_FLOAT_MAX if setting.minimum is None else setting.minimum,
-            to_value=_FLOAT_MAX if setting.maximum is None else setting.maximum, step=0.0)]
+            from_value=setting.minimum, to_value=setting.maximum, step=0.0)]
         descriptor.additional_constraints = _range_text(setting.minimum, setting.maximum)
     descriptor.description = setting.description + (
         f'; allowed: {descriptor.additional_constraints}'
@@ -144,27 +164,43 @@ def model_parameter_descriptor(model: str, spec: Parameter) -> ParameterDescript
     """
     Return the ``ParameterDescriptor`` of a model parameter spec.
 
-    The description carries the model, the meaning, the unit and the exact range (open ends
-    included); numeric specs with a finite end get a ``FloatingPointRange`` (closed: an open
-    end such as ``(0, inf)`` is then enforced by the library's validation).
+    The description carries the model, the meaning, the unit and the exact range the node
+    accepts (:func:`model_range`: the spec's, an infinite end replaced by
+    ``MODEL_VALUE_LIMIT``); numeric specs get that ``FloatingPointRange`` (closed: an open
+    end such as ``(0, 1e9]`` is then enforced by the library's validation).
     """
     if spec.kind not in ('float', 'string'):
         raise ValueError(f'{model}.{spec.name}: parameter kind {spec.kind!r} is not '
                          'supported by the node (float or string)')
     unit = spec.unit if spec.unit else 'dimensionless' if spec.kind == 'float' else ''
-    allowed = spec.range_text()
+    allowed = model_range_text(spec)
     parts = [f'{model}: {spec.description}']
     if unit:
         parts.append(f'unit: {unit}')
     parts.append(f'allowed: {allowed}')
     descriptor = ParameterDescriptor(description='; '.join(parts),
                                      additional_constraints=allowed)
-    finite_low, finite_high = math.isfinite(spec.minimum), math.isfinite(spec.maximum)
-    if spec.kind == 'float' and (finite_low or finite_high):
+    if spec.kind == 'float':
+        low, high = model_range(spec)
         descriptor.floating_point_range = [FloatingPointRange(
-            from_value=spec.minimum if finite_low else -_FLOAT_MAX,
-            to_value=spec.maximum if finite_high else _FLOAT_MAX, step=0.0)]
+            from_value=low, to_value=high, step=0.0)]
     return descriptor
+
+
+def model_range(spec: Parameter) -> Tuple[float, float]:
+    """Return the (low, high) a numeric model parameter may take in the node: finite."""
+    return (spec.minimum if math.isfinite(spec.minimum) else -MODEL_VALUE_LIMIT,
+            spec.maximum if math.isfinite(spec.maximum) else MODEL_VALUE_LIMIT)
+
+
+def model_range_text(spec: Parameter) -> str:
+    """Return the allowed values of a model parameter in the node, as text."""
+    if spec.kind != 'float':
+        return spec.range_text()
+    low, high = model_range(spec)
+    left = '[' if spec.minimum_inclusive or not math.isfinite(spec.minimum) else '('
+    right = ']' if spec.maximum_inclusive or not math.isfinite(spec.maximum) else ')'
+    return f'{left}{low:g}, {high:g}{right}'
 
 
 def check_wheels(wheels: Sequence[str]) -> Tuple[str, ...]:
@@ -172,11 +208,14 @@ def check_wheels(wheels: Sequence[str]) -> Tuple[str, ...]:
     wheels = tuple(wheels)
     if not wheels:
         raise ValueError('wheels: at least one wheel name is needed')
+    if len(wheels) > MAX_WHEELS:
+        raise ValueError(f'wheels: at most {MAX_WHEELS} wheels, got {len(wheels)}')
     reserved = set(SETTINGS) | set(MODEL_CLASSES)
     for wheel in wheels:
-        if not isinstance(wheel, str) or not WHEEL_NAME.match(wheel):
-            raise ValueError(f'wheels: {wheel!r} is not a valid wheel name (a letter, then '
-                             'letters, digits or _)')
+        if (not isinstance(wheel, str) or len(wheel) > MAX_WHEEL_NAME_CHARS
+                or not WHEEL_NAME.match(wheel)):
+            raise ValueError(f'wheels: {quote(wheel)} is not a valid wheel name (a letter, '
+                             f'then letters, digits or _; at most {MAX_WHEEL_NAME_CHARS})')
         if wheel in reserved:
             raise ValueError(f'wheels: {wheel!r} is reserved (a parameter or model name)')
     duplicates = sorted({w for w in wheels if wheels.count(w) > 1})
@@ -258,7 +297,8 @@ class ParameterTable:
             yield setting.name, setting.default, setting_descriptor(setting)
         for name, wheel in self._frame_ids.items():
             yield name, wheel, ParameterDescriptor(
-                description=f'frame_id of the {wheel}/force outputs (a non-empty string)')
+                description=f'frame_id of the {wheel}/force outputs; allowed: {FRAME_RULE}',
+                additional_constraints=FRAME_RULE)
         for name, (model, spec) in self._model_specs.items():
             yield name, spec.default, model_parameter_descriptor(model, spec)
 
@@ -268,14 +308,22 @@ class ParameterTable:
 
     def check_value(self, name: str, value: Any) -> None:
         """Check one value on its own; raise ``ValueError`` starting with the ROS name."""
+        if isinstance(value, str) and len(value) > MAX_STRING_CHARS:
+            raise ValueError(f'{name}: at most {MAX_STRING_CHARS} characters, got '
+                             f'{len(value)}')
         if name in self._model_specs:
+            spec = self._model_specs[name][1]
             try:
-                self._model_specs[name][1].validate(value)
+                spec.validate(value)
             except ValueError as error:
                 raise ValueError(f'{name}: {error}') from None
+            if spec.kind == 'float':
+                low, high = model_range(spec)
+                if not low <= value <= high:
+                    raise ValueError(f'{name}: must be in {model_range_text(spec)}, '
+                                     f'got {value!r}')
         elif name in self._frame_ids:
-            if not isinstance(value, str) or not value:
-                raise ValueError(f'{name}: must be a non-empty string, got {value!r}')
+            check_frame_id(name, value)
         elif name == 'wheels':
             check_wheels(value)
         elif name == 'model':
@@ -327,21 +375,52 @@ class ParameterTable:
     def build_model(self, model: str, values: Mapping[str, Any]) -> TireModel:
         """Build model ``model`` from the ROS ``values``; ``ValueError`` names the model."""
         try:
-            return MODEL_CLASSES[model](**self.model_kwargs(model, values))
+            built = MODEL_CLASSES[model](**self.model_kwargs(model, values))
         except ValueError as error:
             raise ValueError(f'{model}: {error}') from None
+        except Exception as error:  # a library failure refuses the values, never escapes
+            raise ValueError(f'{model}: {type(error).__name__}: {error}') from None
+        check_probe_points(built)
+        return built
+
+
+def check_probe_points(model: TireModel) -> None:
+    """Raise ``ValueError`` when ``model`` gives a non-finite force at a probe point."""
+    inputs = np.array(PROBE_POINTS, dtype=float)
+    try:
+        results = np.array(model.forces(*inputs), dtype=float)
+    except Exception as error:  # any failure of the equations refuses the set
+        raise ValueError(f'{model.NAME}: these parameters fail at the probe inputs '
+                         f'({type(error).__name__}: {str(error)[:80]})') from None
+    bad = ~np.isfinite(results).all(axis=0)
+    if bad.any():
+        point = inputs[:, int(np.argmax(bad))]
+        raise ValueError(f'{model.NAME}: these parameters give non-finite forces at '
+                         f'kappa {point[0]:g}, alpha {point[1]:g} rad, Fz {point[2]:g} N, '
+                         f'u {point[3]:g} m/s, gamma {point[4]:g} rad')
+
+
+FRAME_RULE = (f'a TF frame name of at most {MAX_FRAME_ID_CHARS} characters: letters, '
+              'digits, _ and / between names, no leading /')
+
+
+def check_frame_id(name: str, value: Any) -> None:
+    """Raise ``ValueError`` unless ``value`` is a TF frame name (see ``FRAME_RULE``)."""
+    if (not isinstance(value, str) or len(value) > MAX_FRAME_ID_CHARS
+            or not FRAME_NAME.match(value)):
+        raise ValueError(f'{name}: must be {FRAME_RULE}, got {quote(value)}')
 
 
 def _check_setting(setting: Setting, value: Any) -> None:
     name = setting.name
     if setting.choices and value not in setting.choices:
         raise ValueError(f'{name}: must be one of {", ".join(setting.choices)}, '
-                         f'got {value!r}')
+                         f'got {quote(value)}')
     if isinstance(setting.default, bool) or setting.choices:
         return
     if isinstance(setting.default, (int, float)):
         if isinstance(value, bool) or not isinstance(value, (int, float)):
-            raise ValueError(f'{name}: must be a number, got {value!r}')
+            raise ValueError(f'{name}: must be a number, got {quote(value)}')
         low = -math.inf if setting.minimum is None else setting.minimum
         high = math.inf if setting.maximum is None else setting.maximum
         if not (math.isfinite(value) and low <= value <= high):
