@@ -78,6 +78,7 @@ class Input:
     raw: bytes
     value: Any = None   # conversion result, None when the node will not answer it
     stale: bool = False  # a valid slip the node will find without a fresh load
+    load: float = math.nan  # Fz (N) the node must publish for a slip: the load it pairs
 
 
 @dataclass
@@ -96,6 +97,8 @@ class Stats:
     expected: int = 0
     answered: int = 0
     lost: int = 0
+    #: Answers whose Fz is not that of the load the pairing rule gives their slip.
+    other_load: int = 0
     unexpected: int = 0
     behind_s: float = 0.0
     copied: int = 0
@@ -140,7 +143,7 @@ def read_inputs(bag: BagReader, namespace: str, wheels: Sequence[str]) -> List[G
 
 
 def expected_answers(groups: Sequence[Group], load_timeout_s: float) -> None:
-    """Mark the slips the node will answer, with the node's own freshness rule."""
+    """Mark the slips the node will answer and the Fz of each, by the node's pairing rule."""
     timeout_ns = int(round(load_timeout_s * conversion.NS_PER_S))
     state: Dict[str, WheelInputs] = {}
     for group in groups:
@@ -150,8 +153,12 @@ def expected_answers(groups: Sequence[Group], load_timeout_s: float) -> None:
                 continue
             if item.kind == 'load':
                 wheel.set_load(item.stamp, 0, item.value[1])
-            elif item.kind == 'slip' and wheel.fresh_load(item.stamp, 0, timeout_ns) is None:
-                item.value, item.stale = None, True  # the node stays silent
+            elif item.kind == 'slip':
+                load = wheel.fresh_load(item.stamp, 0, timeout_ns)
+                if load is None:
+                    item.value, item.stale = None, True  # the node stays silent
+                else:
+                    item.load = conversion.published_load(load)
 
 
 def copy_other_topics(bag: BagReader, writer: BagWriter, namespace: str,
@@ -257,6 +264,7 @@ class Player:
         self.executor = SingleThreadedExecutor(context=context)
         self.executor.add_node(self.node)
         self.target = f'{namespace}/{node_name}'
+        self.node_name, self.namespace = node_name, namespace or '/'
         self.set_client = self.node.create_client(SetParameters,
                                                   f'{self.target}/set_parameters')
         self.get_client = self.node.create_client(GetParameters,
@@ -277,6 +285,22 @@ class Player:
         self.subscriptions = [self.node.create_subscription(
             WrenchStamped, f'{wheel}/force', lambda raw, w=wheel: self.received.append((w, raw)),
             reliable, raw=True) for wheel in wheels]
+
+    def namesakes(self) -> int:
+        """Return how many nodes of the target's name and namespace the graph shows."""
+        return sum(1 for entry in self.node.get_node_names_and_namespaces()
+                   if entry == (self.node_name, self.namespace))
+
+    def force_publishers_problem(self, wheels: Sequence[str]) -> Optional[str]:
+        """Return what is wrong unless the target alone publishes each ``W/force``."""
+        for wheel in wheels:
+            topic = f'{self.namespace.rstrip("/")}/{wheel}/force'
+            found = [f'{i.node_namespace.rstrip("/")}/{i.node_name}'
+                     for i in self.node.get_publishers_info_by_topic(topic)]
+            if found != [self.target]:
+                return (f'{topic} is published by {", ".join(found) or "no node"}, not by '
+                        f'{self.target} alone: its outputs could not be told apart')
+        return None
 
     def services_ready(self) -> bool:
         """Say whether the node's parameter services answer."""
@@ -379,8 +403,11 @@ class Replay:
                 message.header.stamp.nanosec
             waiting = self.pending.get((wheel, stamp))
             if waiting:
-                log_time = waiting.pop(0).log_time
+                slip = waiting.pop(0)
+                log_time = slip.log_time
                 self.stats.answered += 1
+                if message.wrench.force.z != slip.load:
+                    self.stats.other_load += 1
                 if not waiting:
                     del self.pending[(wheel, stamp)]
             else:
@@ -449,11 +476,17 @@ def run(args: argparse.Namespace) -> Stats:
         rclpy.init(context=context, signal_handler_options=SignalHandlerOptions.NO)
         node = player = None
         try:
+            # The player first: it discovers a running namesake while the node starts.
+            player = Player(context, args.node_name, namespace)
             node = None if args.attach else NodeProcess(args.params_file, args.node_name,
                                                         namespace)
-            player = Player(context, args.node_name, namespace)
             player.wait_for(player.services_ready, args.discovery_timeout,
                             'parameter services', node)
+            if player.namesakes() > 1:
+                raise ToolError(f'a node named {player.target} is already running; use '
+                                '--attach or --node-name' if node is not None else
+                                f'{player.namesakes()} nodes named {player.target} are '
+                                'running: stop one, or use --node-name')
             settings = player.get(['wheels', 'model', 'speed', 'load_timeout',
                                    'velocity_timeout'], args.timeout)
             wheels = list(settings['wheels'])
@@ -463,6 +496,11 @@ def run(args: argparse.Namespace) -> Stats:
             player.open_topics(wheels, kinds)
             player.wait_for(player.topics_matched, args.discovery_timeout,
                             'input subscriptions and force publishers', node)
+            problem = player.force_publishers_problem(wheels)
+            if problem:
+                raise ToolError(problem if player.namesakes() < 2 or node is None else
+                                f'a node named {player.target} is already running; use '
+                                '--attach or --node-name')
             return _play(args, player, node, groups, settings, bag, wheels)
         finally:
             # Nested, so that a Ctrl-C in one step of the clean-up still runs the next.
@@ -597,10 +635,9 @@ def parse_args(argv: Optional[Sequence[str]]) -> argparse.Namespace:
 def main(argv: Optional[Sequence[str]] = None) -> int:
     """Run the tool; return the process exit code."""
     args = parse_args(argv)
-    # The node answers a slip with the latest load it has received. Fast DDS publishes
-    # asynchronously by default, so a wheel's load and slip of one stamp, on two topics,
-    # could arrive in either order and the slip get the previous load (seen about once in
-    # 8000 slips). Synchronous publishing delivers the load before the slip is written.
+    # Fast DDS publishes asynchronously by default, so a wheel's load and slip of one
+    # stamp, on two topics, could arrive in either order; the node then holds the slip
+    # for its load (PAIR_WAIT_S). Synchronous publishing makes that wait rare.
     os.environ.setdefault('RMW_FASTRTPS_PUBLICATION_MODE', 'SYNCHRONOUS')
     if 'ROS_DOMAIN_ID' not in os.environ:
         warn(TOOL, 'ROS_DOMAIN_ID is not set: using domain 0, shared with other ROS users')
@@ -614,15 +651,18 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     sent = ', '.join(f'{count} {kind}' for kind, count in stats.sent.items() if count)
     print(f'{args.out}: sent {sent}; slips answered {stats.answered} of {stats.expected} '
           f'expected ({stats.sent["slip"] - stats.expected} not answerable: invalid or '
-          f'stale), lost {stats.lost}; {stats.copied} messages of other topics copied')
+          f'stale), lost {stats.lost}; {stats.copied} messages of other topics copied; '
+          f'{stats.other_load} slips met a load of another stamp')
     if stats.unexpected:
         warn(TOOL, f'{stats.unexpected} outputs answered no slip that was sent')
     if args.rate > 0 and stats.behind_s > 0.05:
         warn(TOOL, f'fell behind the recorded timing by up to {stats.behind_s:.2f} s')
+    if stats.other_load:
+        warn(TOOL, f'{stats.other_load} slips were answered with a load other than the one '
+             'of their own stamp (or, without one, the latest before them)')
     if stats.lost:
         warn(TOOL, f'{stats.lost} expected answers never came within {args.timeout:g} s')
-        return EXIT_LOST
-    return 0
+    return EXIT_LOST if stats.lost or stats.other_load else 0
 
 
 if __name__ == '__main__':

@@ -59,6 +59,7 @@ from rclpy.serialization import deserialize_message
 from rclpy.signals import SignalHandlerOptions
 from rclpy.subscription import Subscription
 
+from tire_force_node.common.text import one_line
 from tire_force_node.messages import cdr, conversion
 from tire_force_node.models import TireModel
 from tire_force_node.node import arguments, batch, endpoint_check
@@ -71,6 +72,12 @@ NODE_NAME = 'tire_force_node'
 DIAGNOSTICS_PERIOD_S = 1.0
 #: Longest wait of a queued slip for the other wheels' slips of its cycle, s.
 BATCH_WAIT_S = 0.001
+#: Longest wait of a slip for the load and speed of its own stamp when one is due, s
+#: (:meth:`WheelInputs.due`); held slips are checked every half of it.
+PAIR_WAIT_S = 0.005
+#: Longest serialized input message taken, bytes: larger ones are rejected unread (the
+#: node's inputs are a header and at most 13 float64; see cdr.MAX_FRAME_ID_BYTES).
+MAX_INPUT_BYTES = 1024
 #: Shortest time between two log lines about the same problem of the same wheel, s.
 LOG_THROTTLE_S = 5.0
 #: spin_once timeout, s: how long a stop signal may wait for the loop to notice it.
@@ -112,6 +119,21 @@ class Wheel:
         self.velocity_topic = f'{name}/velocity'
         self.velocity_stale = f'parameter speed ({name}/velocity stale)'
         self.speed_source = PARAMETER_SPEED
+        # A slip waiting for its own stamp's load or speed, and the previous slip's stamp.
+        self.held: Optional[HeldSlip] = None
+        self.previous_slip_ns = 0
+
+
+class HeldSlip(NamedTuple):
+    """A slip waiting (at most PAIR_WAIT_S) for the load and speed of its own stamp."""
+
+    slip: conversion.SlipInput
+    arrival_ns: int
+    state: NodeState
+    #: Stamp of the wheel's slip before it (for the due rule), 0 if none.
+    previous_ns: int
+    #: time.monotonic() after which it is answered with the load it can have.
+    deadline_s: float
 
 
 class QueuedSlip(NamedTuple):
@@ -162,9 +184,14 @@ class TireForceNode(Node):
         self._wheels: List[Wheel] = []
         # One-shot (reset when armed, cancelled when fired or flushed), on the steady clock
         # so that it also runs when simulated time stands still.
+        steady = Clock(clock_type=ClockType.STEADY_TIME)
         self._flush_timer = self.create_timer(BATCH_WAIT_S, self._on_flush_timer,
-                                              clock=Clock(clock_type=ClockType.STEADY_TIME),
-                                              autostart=False)
+                                              clock=steady, autostart=False)
+        # Runs while a slip is held for its load (periodic, cancelled when none is).
+        self._held_timer = self.create_timer(PAIR_WAIT_S / 2, self._on_held_timer,
+                                             clock=steady, autostart=False)
+        self._held_armed = False
+        self._namesakes = 0
         for name in self._table.wheels:
             wheel = Wheel(name)
             wheel.force = self._output_publisher(f'{name}/force')
@@ -206,7 +233,12 @@ class TireForceNode(Node):
                     'ignored (see tire_force_node --help)')
 
     def _validate_parameters(self, parameters: List[Parameter]) -> SetParametersResult:
-        """On-set callback: check a set as a whole and prepare its new state."""
+        """
+        On-set callback: check a set as a whole and prepare its new state.
+
+        Any exception refuses the set with a one-line, bounded reason: none escapes rclpy's
+        service callback (which would end the node).
+        """
         try:
             if self._declaring:
                 # One value at a time while declaring; the full build follows.
@@ -220,9 +252,11 @@ class TireForceNode(Node):
             if changes:
                 self._prepared = (changes, self._table.update(self._state, changes))
             return SetParametersResult(successful=True)
-        except ValueError as error:
+        except Exception as error:  # whatever the validation raises refuses the set
             self._restore_time_source(parameters)
-            return SetParametersResult(successful=False, reason=str(error))
+            reason = str(error) if isinstance(error, ValueError) else \
+                f'{type(error).__name__}: {error}'
+            return SetParametersResult(successful=False, reason=one_line(reason))
 
     def _restore_time_source(self, parameters: List[Parameter]) -> None:
         # rclpy's TimeSource applies use_sim_time in its own on-set callback, which runs
@@ -275,6 +309,7 @@ class TireForceNode(Node):
             self._problem(wheel, 'rejected_load', f'{wheel.name}/load rejected: {error}')
             return
         wheel.inputs.set_load(stamp, self._clock.now().nanoseconds, normal_load)
+        self._release_if_complete(wheel)
 
     def _on_velocity(self, wheel: Wheel, data: bytes) -> None:
         wheel.counters.velocity += 1
@@ -286,6 +321,7 @@ class TireForceNode(Node):
                           f'{wheel.name}/velocity rejected: {error}')
             return
         wheel.inputs.set_speed(stamp, self._clock.now().nanoseconds, speed)
+        self._release_if_complete(wheel)
 
     def _on_slip(self, wheel: Wheel, data: bytes) -> None:
         counters = wheel.counters
@@ -296,8 +332,49 @@ class TireForceNode(Node):
         except conversion.InputError as error:
             self._problem(wheel, 'rejected_slip', f'{wheel.name}/slip rejected: {error}')
             return
+        if wheel.held is not None:
+            self._release(wheel)  # the wheel's next slip: its load did not come in time
         state = self._state
         arrival_ns = self._clock.now().nanoseconds
+        previous, wheel.previous_slip_ns = wheel.previous_slip_ns, slip.stamp_ns
+        if wheel.inputs.due(slip.stamp_ns, previous):
+            # The state is taken now: a parameter set while it waits does not apply to it.
+            wheel.held = HeldSlip(slip, arrival_ns, state, previous,
+                                  time.monotonic() + PAIR_WAIT_S)
+            if not self._held_armed:
+                self._held_armed = True
+                self._held_timer.reset()
+            return
+        self._pair(wheel, slip, arrival_ns, state)
+
+    def _release_if_complete(self, wheel: Wheel) -> None:
+        """Release the held slip once no load or speed of its stamp is awaited."""
+        held = wheel.held
+        if held is not None and not wheel.inputs.due(held.slip.stamp_ns, held.previous_ns):
+            self._release(wheel)
+
+    def _release(self, wheel: Wheel) -> None:
+        """Pair the wheel's held slip with the load it can have now."""
+        held, wheel.held = wheel.held, None
+        self._pair(wheel, held.slip, held.arrival_ns, held.state)
+
+    def _on_held_timer(self) -> None:
+        now = time.monotonic()
+        waiting = False
+        for wheel in self._wheels:
+            if wheel.held is not None:
+                if wheel.held.deadline_s <= now:
+                    self._release(wheel)
+                else:
+                    waiting = True
+        if not waiting:
+            self._held_armed = False
+            self._held_timer.cancel()
+
+    def _pair(self, wheel: Wheel, slip: conversion.SlipInput, arrival_ns: int,
+              state: NodeState) -> None:
+        """Queue a slip with its load and speed by the pairing rule, or count it stale."""
+        counters = wheel.counters
         normal_load = wheel.inputs.fresh_load(slip.stamp_ns, arrival_ns, state.load_timeout_ns)
         if normal_load is None:
             self._problem(wheel, 'stale', f'{wheel.name}/slip at {_stamp_text(slip.stamp_ns)} '
@@ -319,7 +396,6 @@ class TireForceNode(Node):
                               f's: parameter speed {speed:g} m/s used')
         if wheel.name in self._queued_wheels:
             self._flush()  # a wheel's second slip: answer the first one now
-        # The state is taken now: a parameter set after this message does not apply to it.
         self._queue.append(QueuedSlip(wheel, state, slip.stamp_ns, batch.Sample(
             slip.slip_ratio, slip.slip_angle, normal_load, speed, slip.camber)))
         self._queued_wheels.add(wheel.name)
@@ -390,7 +466,9 @@ class TireForceNode(Node):
         wheel.counters.last_problem = text
         log, suppressed = self._throttle.ready(f'{wheel.name}/{counter}', time.monotonic())
         if log:
-            more = f' ({suppressed} more since the last report)' if suppressed else ''
+            # The key is the wheel and counter: the suppressed lines may have other reasons.
+            more = (f' ({suppressed} more {counter.replace("_", " ")}, any reason, since the '
+                    'last report)' if suppressed else '')
             self.get_logger().warning(text + more)
 
     # Diagnostics ------------------------------------------------------------------------
@@ -418,8 +496,26 @@ class TireForceNode(Node):
                 self.get_logger().warning(line)
         wheel.mismatches = tuple(lines)
 
+    def _check_namesakes(self) -> Tuple[str, ...]:
+        """
+        Return the line about other nodes of this node's name in the graph, if any.
+
+        Two nodes of one name both answer every slip and both apply every parameter set;
+        logged when their number changes, and in every wheel's status while it lasts.
+        """
+        own = (self.get_name(), self.get_namespace())
+        count = sum(1 for entry in self.get_node_names_and_namespaces() if entry == own)
+        line = (f'{count - 1} other node(s) named {self.get_fully_qualified_name()} are '
+                'running: each slip is answered and each parameter set applied by all of '
+                'them (rename one: -r __node:=NAME)') if count > 1 else ''
+        if count != self._namesakes and line:
+            self.get_logger().warning(line)
+        self._namesakes = count
+        return (line,) if line else ()
+
     def _publish_diagnostics(self) -> None:
         self._check_endpoints()
+        namesakes = self._check_namesakes()
         now = self._clock.now()
         period_s = (now.nanoseconds - self._reported_at) / 1e9
         self._reported_at = now.nanoseconds
@@ -431,12 +527,15 @@ class TireForceNode(Node):
             array.status.append(wheel_status(
                 f'{node_name}: {wheel.name}', wheel.name, state.frame_id(wheel.name),
                 state.active, wheel.speed_source, wheel.counters, wheel.reported, period_s,
-                wheel.mismatches))
+                namesakes + wheel.mismatches))
             wheel.reported = wheel.counters.snapshot()
         self._diagnostics.publish(array)
 
     def destroy_node(self) -> None:
-        """Answer the queued slips, then destroy the node."""
+        """Answer the held and queued slips, then destroy the node."""
+        for wheel in self._wheels:
+            if wheel.held is not None:
+                self._release(wheel)
         self._flush()
         super().destroy_node()
 
@@ -454,8 +553,12 @@ def read_input(data: bytes, from_cdr: Callable[[bytes], Value], msg_type: Any,
     Return the model input of a serialized message; raise ``InputError`` if unusable.
 
     Plain CDR is read directly (``from_cdr``); another encoding is deserialized by the
-    middleware as ``msg_type`` and read with ``from_msg``, by the same checks.
+    middleware as ``msg_type`` and read with ``from_msg``, by the same checks. Bytes
+    longer than ``MAX_INPUT_BYTES`` are rejected unread.
     """
+    if len(data) > MAX_INPUT_BYTES:
+        raise conversion.InputError(f'{len(data)} bytes: longer than the {MAX_INPUT_BYTES} '
+                                    'bytes an input message may have (an over-long frame_id?)')
     try:
         return from_cdr(data)
     except cdr.UnsupportedEncoding as error:

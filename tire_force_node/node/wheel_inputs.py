@@ -1,20 +1,38 @@
 """
-Latest load and speed of one wheel, and the rule that decides whether they are fresh.
+Recent loads and speeds of one wheel, and the rule that pairs a slip with them.
 
-Pure Python (no ROS), so the stale rule is tested on its own. Times are integer
+Pure Python (no ROS), so the pairing rule is tested on its own. Times are integer
 nanoseconds: header stamps as sent, arrival times on the node's clock.
 
-Stale rule: a slip sample is answered with the wheel's latest load only when the two are
-at most ``timeout_ns`` apart, measured between the header stamps, or between the arrival
-times when either stamp is zero (an unstamped message). With no load yet it is stale. The
-latest speed is used by the same rule with its own timeout; a stale or missing speed makes
-the node fall back to its ``speed`` parameter (the slip is still answered).
+Pairing rule (the same for loads and speeds, each with its own timeout): a slip is answered
+with the received sample of its own header stamp when there is one among the last
+``HISTORY`` received; otherwise with the one of the latest stamp not newer than the slip,
+if it is at most ``timeout_ns`` older; otherwise it has none (a slip without a load is
+stale; without a speed the node uses its ``speed`` parameter). When the slip or the latest
+sample is unstamped (stamp zero), the latest sample is used if their arrival times are at
+most ``timeout_ns`` apart.
+
+Slip and load come on two topics, so a slip can be taken before the load of its own stamp
+that was sent with it. :meth:`WheelInputs.due` says when that load (or speed) may still
+come, so the node holds the slip for a short bounded wait (``PAIR_WAIT_S`` in the node):
+when the next one is due by the slip's stamp. A stack whose loads come at a lower rate
+than its slips has a load due only at the slips of the loads' stamps, so its other slips
+never wait.
 """
 
 from __future__ import annotations
 
+from collections import deque
 from dataclasses import dataclass
-from typing import Optional
+from typing import Deque, Optional
+
+#: Loads and speeds kept per wheel to find a slip's own stamp among.
+HISTORY = 16
+#: Intervals a stream's period is estimated from (their shortest).
+PERIOD_INTERVALS = 4
+#: Periods after the latest sample at which the next one is awaited: the next, or the one
+#: after a dropped sample.
+DUE_PERIODS = (1, 2)
 
 
 @dataclass(frozen=True)
@@ -26,43 +44,111 @@ class Sample:
     value: float
 
 
-def age_ns(slip_stamp_ns: int, slip_arrival_ns: int, other: Sample) -> int:
-    """Return how far apart a slip and another sample are, ns, by the stale rule."""
-    if slip_stamp_ns and other.stamp_ns:
-        return abs(slip_stamp_ns - other.stamp_ns)
-    return abs(slip_arrival_ns - other.arrival_ns)
+def pick(history: Deque[Sample], slip_stamp_ns: int, slip_arrival_ns: int,
+         timeout_ns: int) -> Optional[Sample]:
+    """Return the sample of ``history`` the pairing rule gives a slip, or ``None``."""
+    if not history:
+        return None
+    latest = history[-1]
+    if not slip_stamp_ns or not latest.stamp_ns:
+        return latest if abs(slip_arrival_ns - latest.arrival_ns) <= timeout_ns else None
+    best: Optional[Sample] = None
+    for sample in reversed(history):
+        if sample.stamp_ns == slip_stamp_ns:
+            return sample
+        if sample.stamp_ns < slip_stamp_ns and (best is None
+                                                or sample.stamp_ns > best.stamp_ns):
+            best = sample
+    if best is None or slip_stamp_ns - best.stamp_ns > timeout_ns:
+        return None
+    return best
 
 
 class WheelInputs:
-    """The latest normal load (N) and wheel-plane speed (m/s) received for one wheel."""
+    """The normal loads (N) and wheel-plane speeds (m/s) received lately for one wheel."""
 
     def __init__(self) -> None:
         """Start with no load and no speed received."""
-        self.load: Optional[Sample] = None
-        self.speed: Optional[Sample] = None
+        self.loads: Deque[Sample] = deque(maxlen=HISTORY)
+        self.speeds: Deque[Sample] = deque(maxlen=HISTORY)
+
+    @property
+    def load(self) -> Optional[Sample]:
+        """Return the latest load received, or ``None``."""
+        return self.loads[-1] if self.loads else None
+
+    @property
+    def speed(self) -> Optional[Sample]:
+        """Return the latest speed received, or ``None``."""
+        return self.speeds[-1] if self.speeds else None
 
     def set_load(self, stamp_ns: int, arrival_ns: int, normal_load: float) -> None:
         """Keep a newly received normal load Fz, N."""
-        self.load = Sample(stamp_ns, arrival_ns, normal_load)
+        self.loads.append(Sample(stamp_ns, arrival_ns, normal_load))
 
     def set_speed(self, stamp_ns: int, arrival_ns: int, speed: float) -> None:
         """Keep a newly received wheel-plane speed u, m/s."""
-        self.speed = Sample(stamp_ns, arrival_ns, speed)
+        self.speeds.append(Sample(stamp_ns, arrival_ns, speed))
 
     def fresh_load(self, slip_stamp_ns: int, slip_arrival_ns: int,
                    timeout_ns: int) -> Optional[float]:
-        """Return the latest load (N) if it is fresh for this slip sample, else ``None``."""
-        return _fresh(self.load, slip_stamp_ns, slip_arrival_ns, timeout_ns)
+        """Return the load (N) the pairing rule gives this slip, or ``None`` (stale)."""
+        return _value(pick(self.loads, slip_stamp_ns, slip_arrival_ns, timeout_ns))
 
     def fresh_speed(self, slip_stamp_ns: int, slip_arrival_ns: int,
                     timeout_ns: int) -> Optional[float]:
-        """Return the latest speed (m/s) if it is fresh for this slip sample, else ``None``."""
-        return _fresh(self.speed, slip_stamp_ns, slip_arrival_ns, timeout_ns)
+        """Return the speed (m/s) the pairing rule gives this slip, or ``None``."""
+        return _value(pick(self.speeds, slip_stamp_ns, slip_arrival_ns, timeout_ns))
+
+    def due(self, slip_stamp_ns: int, previous_slip_ns: int) -> bool:
+        """
+        Say whether a load or a speed of the slip's own stamp may still come (so wait).
+
+        ``previous_slip_ns``: stamp of the wheel's previous slip, 0 if none. See
+        :func:`sample_due`; with no speed received yet none is awaited (the velocity topic
+        is optional), with no load yet one is.
+        """
+        return (sample_due(self.loads, slip_stamp_ns, previous_slip_ns, True)
+                or sample_due(self.speeds, slip_stamp_ns, previous_slip_ns, False))
 
 
-def _fresh(sample: Optional[Sample], slip_stamp_ns: int, slip_arrival_ns: int,
-           timeout_ns: int) -> Optional[float]:
-    """Return the value of ``sample`` if it is within ``timeout_ns`` of the slip, else None."""
-    if sample is None or age_ns(slip_stamp_ns, slip_arrival_ns, sample) > timeout_ns:
-        return None
-    return sample.value
+def sample_due(history: Deque[Sample], slip_stamp_ns: int, previous_slip_ns: int,
+               when_empty: bool) -> bool:
+    """
+    Say whether a sample of the slip's own stamp may still come into ``history``.
+
+    No for an unstamped slip, when that sample is here, or when a newer one is (samples
+    come in stamp order). Else yes when one is due at the slip's stamp: the latest
+    sample's stamp plus one or two periods (``DUE_PERIODS``: the next sample, or the one
+    after a dropped one), within 3/4 of the shorter of the samples' and the slips' periods
+    for jitter. The period is the shortest of the last ``PERIOD_INTERVALS`` intervals (a
+    dropped sample does not double it). So the slips between the samples of a slower
+    stream never wait, nor, after two periods, those of a stream that stopped. While the
+    period is not known (``PERIOD_INTERVALS`` intervals or fewer): yes; ``when_empty``
+    with no sample at all.
+    """
+    if not slip_stamp_ns:
+        return False
+    if not history:
+        return when_empty
+    latest = history[-1]
+    if not latest.stamp_ns or latest.stamp_ns >= slip_stamp_ns:
+        return False
+    if any(sample.stamp_ns == slip_stamp_ns for sample in history):
+        return False
+    if len(history) <= PERIOD_INTERVALS:
+        return True  # the period is not known yet
+    recent = [history[i].stamp_ns - history[i - 1].stamp_ns
+              for i in range(len(history) - PERIOD_INTERVALS, len(history))]
+    period = min((d for d in recent if d > 0), default=0)
+    if period <= 0:
+        return True
+    slip_period = slip_stamp_ns - previous_slip_ns if previous_slip_ns else period
+    if slip_period <= 0:
+        slip_period = period
+    tolerance = min(period, slip_period) * 3 // 4
+    offset = slip_stamp_ns - latest.stamp_ns
+    return any(abs(offset - n * period) <= tolerance for n in DUE_PERIODS)
+
+def _value(sample: Optional[Sample]) -> Optional[float]:
+    return None if sample is None else sample.value

@@ -1,0 +1,234 @@
+"""
+A slip meets the load of its own stamp: the pairing rule, the node's wait, the replay.
+
+The rule is pure Python (``node.wheel_inputs``); the offline pairing (``bag.samples``) must
+give the same sample for every slip; the node holds a slip whose own load is due and was
+taken after it; ``tire_force_replay`` counts the slips that met a load of another stamp.
+"""
+
+import re
+
+from bag_test_utils import make_drive_bag, NS
+from node_test_utils import (load_msg, Probe, ros_context, slip_msg, spin_for, spin_until,
+                             start_node, stop_process)
+import numpy as np
+import pytest
+from rclpy.executors import SingleThreadedExecutor
+from tire_force_node.bag import replay
+from tire_force_node.bag.decode import TopicData
+from tire_force_node.bag.samples import pair_inputs
+from tire_force_node.node import TireForceNode
+from tire_force_node.node.wheel_inputs import HISTORY, PERIOD_INTERVALS, WheelInputs
+
+MS = 1_000_000
+T0 = 100 * NS
+
+
+# The rule --------------------------------------------------------------------------------
+
+def test_own_stamp_wins_over_a_later_load():
+    inputs = WheelInputs()
+    inputs.set_load(T0, 0, 4000.0)
+    inputs.set_load(T0 + 10 * MS, 0, 5000.0)
+    assert inputs.fresh_load(T0, 0, NS // 10) == 4000.0  # its own, not the latest
+    assert inputs.fresh_load(T0 + 5 * MS, 0, NS // 10) == 4000.0  # latest not newer
+    assert inputs.fresh_load(T0 - 1, 0, NS // 10) is None  # every load is newer: stale
+    assert inputs.fresh_load(T0 + 110 * MS + 1, 0, NS // 10) is None  # too old
+
+
+def test_history_holds_the_last_loads_only():
+    inputs = WheelInputs()
+    for k in range(HISTORY + 1):
+        inputs.set_load(T0 + k * MS, 0, 1000.0 + k)
+    assert inputs.fresh_load(T0 + MS, 0, NS) == 1001.0
+    assert inputs.fresh_load(T0, 0, NS) is None  # pushed out: only newer loads are left
+
+
+def test_a_load_is_due_only_at_the_slips_of_the_loads_stamps():
+    # Loads and slips at 100 Hz, same stamps: the next slip's own load is due.
+    inputs = WheelInputs()
+    for k in range(-PERIOD_INTERVALS, 2):  # the period is known after a few loads
+        inputs.set_load(T0 + k * 10 * MS, 0, 4000.0)
+    assert inputs.due(T0 + 20 * MS, T0 + 10 * MS)
+    assert not inputs.due(T0 + 10 * MS, T0)  # here already
+    assert not inputs.due(T0 + 5 * MS, T0)  # a newer load is here: none will come
+    assert not inputs.due(0, 0)  # unstamped: by arrival, nothing to wait for
+    # Before the period is known every slip without a newer load waits.
+    start = WheelInputs()
+    start.set_load(T0, 0, 4000.0)
+    assert start.due(T0 + 20 * MS, T0 + 10 * MS)
+    # Loads at 10 Hz, slips at 100 Hz: only the slip of the next load's stamp waits.
+    slow = WheelInputs()
+    for k in range(-PERIOD_INTERVALS, 2):
+        slow.set_load(T0 + k * 100 * MS, 0, 4000.0)
+    # While none comes: the slip of the one after (a dropped load), then none (stopped).
+    waits = [k for k in range(11, 60)
+             if slow.due(T0 + k * 10 * MS, T0 + (k - 1) * 10 * MS)]
+    assert waits == [20, 30]
+    # With 1 ms of jitter on the load stamps the due slip still waits, its neighbours not.
+    jitter = WheelInputs()
+    for k in range(-PERIOD_INTERVALS, 1):
+        jitter.set_load(T0 + k * 100 * MS, 0, 4000.0)
+    jitter.set_load(T0 + 101 * MS, 0, 4000.0)
+    assert [k for k in range(12, 25)
+            if jitter.due(T0 + k * 10 * MS, T0 + (k - 1) * 10 * MS)] == [20]
+    # No speed received: none is awaited (W/velocity is optional); speeds at 100 Hz are.
+    own = WheelInputs()
+    own.set_load(T0, 0, 4000.0)
+    own.set_load(T0 + 10 * MS, 0, 4000.0)
+    assert not own.due(T0 + 10 * MS, T0)
+    for k in range(-PERIOD_INTERVALS, 2):
+        inputs.set_speed(T0 + k * 10 * MS, 0, 10.0)
+    inputs.set_load(T0 + 20 * MS, 0, 4000.0)
+    assert inputs.due(T0 + 20 * MS, T0 + 10 * MS)  # its load is here, its speed is due
+
+
+def _topic(stamps, **columns):
+    return TopicData('t', np.array(stamps, dtype=np.int64),
+                     {k: np.array(v, dtype=float) for k, v in columns.items()}, len(stamps))
+
+
+@pytest.mark.parametrize('load_every', [1, 3, 10])
+def test_offline_pairing_is_the_nodes_with_slips_taken_before_their_loads(load_every):
+    """
+    Sample by sample: bag.samples against the node's rule, slips before their own loads.
+
+    Slips at 100 Hz with 2 ms of stamp jitter, loads at every ``load_every``-th slip stamp
+    (a few dropped), speeds at every other. Each slip reaches the node before its load and
+    speed, as a race of the two topics can deliver them: a slip whose load is due is held
+    until that load comes (the node's bounded wait), the others are answered at once.
+    """
+    rng = np.random.default_rng(load_every)
+    count = 300
+    stamps = T0 + np.arange(count) * 10 * MS + rng.integers(0, 2 * MS, count)
+    with_load = [k for k in range(0, count, load_every) if rng.uniform() > 0.05]
+    with_speed = list(range(0, count, 2))
+    fz = rng.uniform(1000.0, 6000.0, count)
+    u = rng.uniform(5.0, 30.0, count)
+    samples = pair_inputs('w', _topic(stamps, slip_ratio=np.zeros(count),
+                                      slip_angle=np.zeros(count), camber=np.zeros(count)),
+                          _topic(stamps[with_load], normal_load=fz[with_load]),
+                          _topic(stamps[with_speed], speed=u[with_speed]),
+                          load_timeout_s=0.1, default_speed=15.0, velocity_timeout_s=0.05)
+    inputs, answers, held, waits = WheelInputs(), [], None, 0
+    loads, speeds = set(with_load), set(with_speed)
+
+    def answer(stamp):
+        load = inputs.fresh_load(stamp, 0, NS // 10)
+        if load is not None:
+            speed = inputs.fresh_speed(stamp, 0, 50 * MS)
+            answers.append((stamp, load, 15.0 if speed is None else speed))
+
+    previous = 0
+    for k in range(count):
+        stamp = int(stamps[k])
+        if held is not None:  # its load did not come: answered at the next slip
+            answer(held)
+            held = None
+        if inputs.due(stamp, previous):
+            held, held_previous, waits = stamp, previous, waits + 1
+        else:
+            answer(stamp)
+        previous = stamp
+        if k in speeds:
+            inputs.set_speed(stamp, 0, u[k])
+            if held is not None and not inputs.due(held, held_previous):
+                answer(held)
+                held = None
+        if k in loads:
+            inputs.set_load(stamp, 0, fz[k])
+            if held is not None and not inputs.due(held, held_previous):
+                answer(held)
+                held = None
+    if held is not None:
+        answer(held)
+    assert waits > 0  # slips were held for their loads
+    assert np.array_equal(samples.stamp, [a[0] for a in answers])
+    assert np.array_equal(samples.normal_load, [a[1] for a in answers])
+    assert np.array_equal(samples.speed, [a[2] for a in answers])
+
+
+# The node --------------------------------------------------------------------------------
+
+@pytest.fixture(scope='module')
+def system():
+    with ros_context() as context:
+        executor = SingleThreadedExecutor(context=context)
+        node = TireForceNode(context=context, namespace='/pairing')
+        executor.add_node(node)
+        probe = Probe(executor, context=context, namespace='/pairing',
+                      target='/pairing/tire_force_node')
+        try:
+            probe.wait_connected()
+            yield node, probe
+        finally:
+            probe.destroy()
+            executor.remove_node(node)
+            node.destroy_node()
+            executor.shutdown()
+
+
+def test_a_slip_taken_before_its_own_load_waits_for_it(system):
+    node, probe = system
+    wheel, topic = 'rear_left', 'rear_left/force'
+    base = 500 * NS
+    for k in range(3):  # loads and slips of one stamp every 10 ms: a load is due next
+        probe.send(wheel, base + k * 10 * MS, 0.05, 0.02, 4000.0 + k)
+    assert len(probe.wait_outputs(topic, 3)) == 3
+    # The next slip is taken first; its own load follows 1 ms later.
+    stamp = base + 30 * MS
+    slips = node.counters(wheel).slip
+    probe.slip[wheel].publish(slip_msg(stamp, 0.05, 0.02))
+    assert spin_until(probe.executor, lambda: node.counters(wheel).slip == slips + 1)
+    probe.load[wheel].publish(load_msg(stamp, 6000.0))
+    (*_, last) = probe.wait_outputs(topic, 4)
+    assert (last.header.stamp.sec * NS + last.header.stamp.nanosec, last.wrench.force.z) \
+        == (stamp, 6000.0)
+    # A load that never comes: the slip is answered with the latest one before it after
+    # the bounded wait (a few ms), not dropped.
+    probe.slip[wheel].publish(slip_msg(stamp + 10 * MS, 0.05, 0.02))
+    (*_, late) = probe.wait_outputs(topic, 5, timeout_s=2.0)
+    assert len(probe.forces[topic]) == 5 and late.wrench.force.z == 6000.0
+
+
+def test_slips_between_lower_rate_loads_are_not_held(system):
+    node, probe = system
+    wheel, topic = 'front_right', 'front_right/force'
+    base = 700 * NS
+    loads = node.counters(wheel).load
+    for k in range(PERIOD_INTERVALS + 2):  # loads at 10 Hz: their period is known
+        probe.load[wheel].publish(load_msg(base + k * 100 * MS, 3000.0 + k))
+        # One at a time: the node's input queues keep the last 5.
+        assert spin_until(probe.executor, lambda: node.counters(wheel).load == loads + k + 1)
+    last = base + (PERIOD_INTERVALS + 1) * 100 * MS
+    for k in range(1, 9):  # slips every 10 ms after the last load: no load is due
+        slips = node.counters(wheel).slip
+        probe.slip[wheel].publish(slip_msg(last + k * 10 * MS, 0.0, 0.01))
+        assert spin_until(probe.executor, lambda: node.counters(wheel).slip == slips + 1)
+        assert all(w.held is None for w in node._wheels)
+    outputs = probe.wait_outputs(topic, 8)
+    assert [m.wrench.force.z for m in outputs] == [3000.0 + PERIOD_INTERVALS + 1] * 8
+
+
+# The replay ------------------------------------------------------------------------------
+
+#: Replays of the pairing test: 20 of a 2 s drive at 50 Hz, 400 slips each, 8,000 in all
+#: (as many slips as one replay of the demo's drive).
+REPLAYS = 20
+
+
+def test_twenty_replays_meet_no_load_of_another_stamp(tmp_path, capsys):
+    bag = make_drive_bag(tmp_path / 'drive', rate=50.0, duration=2.0)
+    node = start_node(tmp_path / 'node.log')
+    try:
+        for run in range(REPLAYS):
+            out = tmp_path / f'out{run}'
+            code = replay.main([str(bag), str(out), '--attach'])
+            printed = capsys.readouterr()
+            assert code == 0, printed.err
+            match = re.search(r'slips answered (\d+) of (\d+) expected.*lost (\d+);.*; '
+                              r'(\d+) slips met a load of another stamp', printed.out)
+            assert match, printed.out
+            assert match.groups() == ('400', '400', '0', '0'), printed.out
+    finally:
+        stop_process(node)
