@@ -62,6 +62,10 @@ NODE_EXECUTABLE = 'tire_force_node'
 KIND_ORDER = {'load': 0, 'velocity': 1, 'slip': 2}
 MESSAGE_CLASSES = {'slip': Vector3Stamped, 'load': WrenchStamped, 'velocity': TwistStamped}
 SPIN_S = 0.005
+#: How long the replay looks for a running node of its node's name before starting one, s.
+NAMESAKE_WAIT_S = 1.0
+#: What the ROS graph shows for a node it has not discovered yet.
+UNKNOWN_NODE = '_NODE_NAME_UNKNOWN_'
 #: Exit code when the replay finished but expected answers never came.
 EXIT_LOST = 3
 
@@ -291,16 +295,24 @@ class Player:
         return sum(1 for entry in self.node.get_node_names_and_namespaces()
                    if entry == (self.node_name, self.namespace))
 
-    def force_publishers_problem(self, wheels: Sequence[str]) -> Optional[str]:
-        """Return what is wrong unless the target alone publishes each ``W/force``."""
-        for wheel in wheels:
-            topic = f'{self.namespace.rstrip("/")}/{wheel}/force'
-            found = [f'{i.node_namespace.rstrip("/")}/{i.node_name}'
-                     for i in self.node.get_publishers_info_by_topic(topic)]
+    def force_publishers(self, wheels: Sequence[str]) -> Dict[str, List[str]]:
+        """Return the nodes (``ns/name``) the graph shows publishing each ``W/force``."""
+        return {topic: [f'{i.node_namespace.rstrip("/")}/{i.node_name}'
+                        for i in self.node.get_publishers_info_by_topic(topic)]
+                for topic in (f'{self.namespace.rstrip("/")}/{w}/force' for w in wheels)}
+
+    def publishers_known(self, wheels: Sequence[str]) -> bool:
+        """Say whether the graph knows the node of every ``W/force`` publisher yet."""
+        return all(UNKNOWN_NODE not in name for names in self.force_publishers(wheels).values()
+                   for name in names)
+
+    def check_force_publishers(self, wheels: Sequence[str]) -> None:
+        """Raise ``ToolError`` unless the target alone publishes each ``W/force``."""
+        for topic, found in self.force_publishers(wheels).items():
             if found != [self.target]:
-                return (f'{topic} is published by {", ".join(found) or "no node"}, not by '
-                        f'{self.target} alone: its outputs could not be told apart')
-        return None
+                raise ToolError(f'{topic} is published by {", ".join(found) or "no node"}, '
+                                f'not by {self.target} alone: its outputs could not be told '
+                                'apart')
 
     def services_ready(self) -> bool:
         """Say whether the node's parameter services answer."""
@@ -455,6 +467,25 @@ class Replay:
             self.collect()
 
 
+def _namesake_text(player: Player) -> str:
+    return (f'a node named {player.target} is already running; use --attach or '
+            '--node-name')
+
+
+def refuse_namesake(player: Player, wait_s: float) -> None:
+    """
+    Raise ``ToolError`` if a node of the player's target name runs (looked for ``wait_s``).
+
+    Before the replay starts its own node: afterwards the two could not be told apart, and
+    the old one would answer the slips and the parameter calls too.
+    """
+    deadline = time.monotonic() + wait_s
+    while time.monotonic() < deadline:
+        if player.namesakes() or player.services_ready():
+            raise ToolError(_namesake_text(player))
+        player.spin(0.02)
+
+
 def _check_arguments(args: argparse.Namespace) -> None:
     """Check the options that argparse cannot, before anything starts."""
     check_output_dir(args.out, args.overwrite, 'metadata.yaml', 'a bag')
@@ -476,15 +507,14 @@ def run(args: argparse.Namespace) -> Stats:
         rclpy.init(context=context, signal_handler_options=SignalHandlerOptions.NO)
         node = player = None
         try:
-            # The player first: it discovers a running namesake while the node starts.
             player = Player(context, args.node_name, namespace)
-            node = None if args.attach else NodeProcess(args.params_file, args.node_name,
-                                                        namespace)
+            if not args.attach:
+                refuse_namesake(player, min(NAMESAKE_WAIT_S, args.discovery_timeout))
+                node = NodeProcess(args.params_file, args.node_name, namespace)
             player.wait_for(player.services_ready, args.discovery_timeout,
                             'parameter services', node)
             if player.namesakes() > 1:
-                raise ToolError(f'a node named {player.target} is already running; use '
-                                '--attach or --node-name' if node is not None else
+                raise ToolError(_namesake_text(player) if node is not None else
                                 f'{player.namesakes()} nodes named {player.target} are '
                                 'running: stop one, or use --node-name')
             settings = player.get(['wheels', 'model', 'speed', 'load_timeout',
@@ -496,11 +526,11 @@ def run(args: argparse.Namespace) -> Stats:
             player.open_topics(wheels, kinds)
             player.wait_for(player.topics_matched, args.discovery_timeout,
                             'input subscriptions and force publishers', node)
-            problem = player.force_publishers_problem(wheels)
-            if problem:
-                raise ToolError(problem if player.namesakes() < 2 or node is None else
-                                f'a node named {player.target} is already running; use '
-                                '--attach or --node-name')
+            player.wait_for(lambda: player.publishers_known(wheels), args.discovery_timeout,
+                            'names of the force publishers', node)
+            if node is not None and player.namesakes() > 1:
+                raise ToolError(_namesake_text(player))
+            player.check_force_publishers(wheels)
             return _play(args, player, node, groups, settings, bag, wheels)
         finally:
             # Nested, so that a Ctrl-C in one step of the clean-up still runs the next.

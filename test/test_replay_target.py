@@ -1,0 +1,43 @@
+"""tire_force_replay talks only to its own node: a namesake or a second W/force publisher."""
+
+from bag_test_utils import make_drive_bag, run_tool
+from geometry_msgs.msg import WrenchStamped
+from node_test_utils import ros_context, start_node, stop_process
+import pytest
+from rclpy.node import Node
+
+pytestmark = pytest.mark.ros
+
+
+@pytest.fixture
+def running_node(tmp_path):
+    """A tire_force_node of the default name, model dugoff, as a user left it running."""
+    process = start_node(tmp_path / 'node.log', '-p', 'model:=dugoff')
+    yield process
+    stop_process(process)
+
+
+def test_a_running_namesake_is_refused_without_attach(tmp_path, running_node):
+    bag = make_drive_bag(tmp_path / 'drive', rate=10.0, duration=0.5)
+    done = run_tool('tire_force_replay', bag, tmp_path / 'out', '--switch',
+                    '0.2:modified_dugoff')
+    assert done.returncode == 1, done.stdout
+    assert ('tire_force_replay: error: a node named /tire_force_node is already running; '
+            'use --attach or --node-name') in done.stderr
+    assert not (tmp_path / 'out').exists()
+    assert running_node.poll() is None  # the user's node is left alone
+
+
+def test_a_second_force_publisher_is_refused_before_sending(tmp_path, running_node):
+    bag = make_drive_bag(tmp_path / 'drive', rate=10.0, duration=0.5)
+    with ros_context() as context:
+        intruder = Node('intruder', context=context)
+        intruder.create_publisher(WrenchStamped, '/rear_left/force', 10)
+        try:
+            done = run_tool('tire_force_replay', bag, tmp_path / 'out', '--attach')
+        finally:
+            intruder.destroy_node()
+    assert done.returncode == 1, done.stdout
+    assert ('/rear_left/force is published by ' in done.stderr
+            and '/intruder' in done.stderr and 'not by /tire_force_node alone' in done.stderr)
+    assert 'sent' not in done.stdout and not (tmp_path / 'out').exists()
