@@ -203,7 +203,9 @@ BAD_INPUTS = {
     'truncated db3': (lambda tmp: _damaged(tmp, 'sqlite3'), [], ['truncated or corrupted']),
     'truncated mcap': (lambda tmp: _damaged(tmp, 'mcap'), [], ['truncated or corrupted']),
     'missing topics': (lambda tmp: hand_bag(tmp / 'b'), ['--wheels', 'front_left,rear_left'],
-                       ['missing the expected topics: /rear_left/slip, /rear_left/load',
+                       ['missing the expected topics: /rear_left/slip '
+                        '(geometry_msgs/msg/Vector3Stamped), /rear_left/load '
+                        '(geometry_msgs/msg/WrenchStamped)',
                         'the bag has: /front_left/load (geometry_msgs/msg/WrenchStamped)']),
     'no measured topic': (lambda tmp: hand_bag(tmp / 'b'), ['--reference', 'measured'],
                           ['/front_left/measured_force']),

@@ -142,8 +142,10 @@ def test_attached_node_with_rejected_and_stale_slips(tmp_path, attached_node):
     done = run_tool('tire_force_replay', other, tmp_path / 'never', '--attach',
                     '--namespace', 'car')
     assert done.returncode == 1
-    assert "missing the node's input topics: /car/front_left/slip, /car/front_left/load" \
-        in done.stderr and '/car/rear_left/slip' in done.stderr
+    assert ("missing the node's input topics: /car/front_left/slip "
+            '(geometry_msgs/msg/Vector3Stamped), /car/front_left/load '
+            '(geometry_msgs/msg/WrenchStamped)') in done.stderr \
+        and '/car/rear_left/slip' in done.stderr
     assert not (tmp_path / 'never').exists()
 
 

@@ -136,7 +136,7 @@ def load_bag(path: Path, reference: str, namespace: str = '',
         if reference == RECORDED:
             kinds.append('force')
         bag.require(topics.expected_topics(namespace, chosen, kinds),
-                    'the expected topics')
+                    'the expected topics', '--namespace or --wheels')
         optional = [kind for kind in ('velocity', 'force') if kind not in kinds]
         wanted = {topic: KINDS[TOPIC_KINDS[kind]]
                   for kind in kinds + optional for wheel in chosen

@@ -268,12 +268,12 @@ def _read_fallback(bag: BagReader, wanted: Mapping[str, Kind],
     excluded = dict.fromkeys(wanted, 0)
     reasons: Dict[str, Optional[str]] = dict.fromkeys(wanted)
     count = dict.fromkeys(wanted, 0)
-    for number, (topic, _, raw) in enumerate(bag.messages(list(wanted)), 1):
+    for number, (topic, log_time, raw) in enumerate(bag.messages(list(wanted)), 1):
         kind = wanted[topic]
         count[topic] += 1
         if number % 4096 == 0:
             advance(4096)
-        with reading(bag.path, topic):
+        with reading(bag.path, topic, (count[topic] - 1, log_time)):
             message = deserialize(raw, kind.msgtype)
         try:
             rows[topic].append(kind.values(message))
@@ -284,8 +284,10 @@ def _read_fallback(bag: BagReader, wanted: Mapping[str, Kind],
     results = {}
     for topic, kind in wanted.items():
         if count[topic] != bag.counts.get(topic, 0) and bag.counts_from_storage:
-            raise BagError(bag.path, f'read {count[topic]} messages, the bag lists '
-                           f'{bag.counts.get(topic, 0)} (truncated or corrupted?)', topic)
+            listed = bag.counts.get(topic, 0)
+            raise BagError(bag.path, f'read {count[topic]} messages, the bag lists {listed}: '
+                           f'{abs(listed - count[topic])} missing or unreadable in the '
+                           'storage file (truncated or corrupted)', topic)
         table = np.array(rows[topic], dtype=float).reshape(-1, 1 + len(kind.columns))
         stamp = np.array([row[0] for row in rows[topic]], dtype=np.int64)
         values = {name: table[:, i + 1].copy() for i, name in enumerate(kind.columns)}

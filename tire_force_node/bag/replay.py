@@ -111,7 +111,8 @@ class Stats:
 def read_inputs(bag: BagReader, namespace: str, wheels: Sequence[str]) -> List[Group]:
     """Return the bag's inputs for ``wheels`` grouped by stamp, in sending order."""
     expected = topics.expected_topics(namespace, wheels, ['slip', 'load'])
-    bag.require(expected, "the node's input topics")
+    bag.require(expected, "the node's input topics",
+                "--namespace; the wheels are the node's parameter wheels")
     wanted: Dict[str, Tuple[str, str]] = {}
     for wheel in wheels:
         for kind in topics.INPUTS:
@@ -123,10 +124,12 @@ def read_inputs(bag: BagReader, namespace: str, wheels: Sequence[str]) -> List[G
                'velocity': conversion.speed_from_msg}
     inputs = []
     total = sum(bag.counts.get(topic, 0) for topic in wanted)
+    index = dict.fromkeys(wanted, -1)
     with progress(total, f'reading {bag.path.name}') as bar:
         for topic, log_time, raw in bag.messages(list(wanted)):
             wheel, kind = wanted[topic]
-            with reading(bag.path, topic):
+            index[topic] += 1
+            with reading(bag.path, topic, (index[topic], log_time)):
                 message = deserialize(raw, topics.TOPIC_TYPES[kind])
             stamp = message.header.stamp.sec * conversion.NS_PER_S + \
                 message.header.stamp.nanosec
@@ -502,7 +505,8 @@ def run(args: argparse.Namespace) -> Stats:
     with BagReader(args.input) as bag:
         if not topics.wheels_in(list(bag.topics), namespace):
             bag.require(topics.expected_topics(namespace, topics.DEFAULT_WHEELS,
-                                               ['slip', 'load']), "the node's input topics")
+                                               ['slip', 'load']), "the node's input topics",
+                        "--namespace; the wheels are the node's parameter wheels")
         context = rclpy.Context()
         rclpy.init(context=context, signal_handler_options=SignalHandlerOptions.NO)
         node = player = None

@@ -47,16 +47,48 @@ READ_ERRORS = (ReaderError, apsw.Error, OSError, EOFError, struct.error, SerdeEr
                UnicodeDecodeError)
 
 
+#: Words of the library's errors about a bag's set-up rather than damaged content.
+_SETUP_WORDS = ('not supported', 'missing', 'yaml', 'metadata', 'does not exist', 'version',
+                'not a ', 'unknown')
+
+
 @contextlib.contextmanager
-def reading(path: Path, topic: Optional[str] = None) -> Iterator[None]:
-    """Turn the library's errors inside the block into a ``BagError`` for ``path``."""
+def reading(path: Path, topic: Optional[str] = None,
+            message: Optional[Tuple[int, int]] = None) -> Iterator[None]:
+    """
+    Turn the library's errors inside the block into a ``BagError`` for ``path``.
+
+    ``message``: (index in its topic from 0, log time ns) of the one message the block
+    reads, named in the error.
+    """
     try:
         yield
     except BagError:
         raise
     except READ_ERRORS as error:
-        raise BagError(path, f'cannot read the bag (truncated or corrupted?): '
-                       f'{type(error).__name__}: {error}', topic) from error
+        if message is not None:
+            index, log_time = message
+            raise BagError(path, f'message {index} (log time {log_time} ns) cannot be '
+                           f'deserialized: its bytes do not hold the message '
+                           f'({type(error).__name__}: {error})', topic) from error
+        raise BagError(path, f'cannot read the bag: {describe(error)}', topic) from error
+
+
+def describe(error: BaseException) -> str:
+    """Say in words what a library error while reading a bag means."""
+    text = ' '.join(str(error).split())
+    if isinstance(error, ReaderError):
+        # The library's words say what is wrong; those not about the bag's set-up (a
+        # format, a missing file, its metadata) are about damaged content.
+        setup = any(word in text.lower() for word in _SETUP_WORDS)
+        return text if setup else f'{text} (the file is truncated or corrupted)'
+    if isinstance(error, apsw.Error):
+        return (f'the SQLite file is truncated or corrupted, or not a database '
+                f'({type(error).__name__}: {text})')
+    if isinstance(error, OSError):
+        return error.strerror or text
+    return (f'the file is truncated or corrupted: a record the library cannot decode '
+            f'({type(error).__name__}: {text})')
 
 
 def serialize(message: Any) -> bytes:
@@ -258,20 +290,24 @@ class BagReader:
             if len(kinds) == 1 else None
         return kind, files
 
-    def require(self, expected: Mapping[str, str], what: str = 'the expected topics') -> None:
+    def require(self, expected: Mapping[str, str], what: str = 'the expected topics',
+                options: str = '--namespace') -> None:
         """
         Check that every topic of ``expected`` ({topic: type}) is present with its type.
 
-        Raises ``BagError`` listing the missing topics and the ones the bag has, or naming
-        the topic with the wrong type.
+        A present topic of the wrong type is reported first (``BagError`` naming it). Then
+        ``BagError`` lists each missing topic once with its type, the topics the bag has
+        with theirs, and the ``options`` that choose the topics.
         """
+        for topic, msgtype in expected.items():
+            if topic in self.topics:
+                self.require_type(topic, msgtype)
         missing = [topic for topic in expected if topic not in self.topics]
         if missing:
             have = ', '.join(f'{t} ({self.topics[t]})' for t in sorted(self.topics)) or 'none'
-            raise BagError(self.path, f'missing {what}: {", ".join(missing)}; '
-                           f'expected {", ".join(expected)}; the bag has: {have}')
-        for topic, msgtype in expected.items():
-            self.require_type(topic, msgtype)
+            raise BagError(self.path, f'missing {what}: '
+                           f'{", ".join(f"{t} ({expected[t]})" for t in missing)}; the bag '
+                           f'has: {have} (other topics: choose them with {options})')
 
     def require_type(self, topic: str, msgtype: str) -> None:
         """Raise ``BagError`` when ``topic`` is not of ``msgtype``."""
