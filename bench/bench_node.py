@@ -23,6 +23,7 @@ rising rates (SEARCH_DURATION s each) to find the highest rate per wheel without
 
     .venv/bin/python bench/bench_node.py                      # the README figures
     .venv/bin/python bench/bench_node.py --duration 10 --rates 200 400
+    .venv/bin/python bench/bench_node.py --load-every 10 --rates   # loads at 1/10 the rate
 
 DDS stays on this machine (ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST); the domain is
 ROS_DOMAIN_ID if set, else one derived from this process id.
@@ -126,9 +127,13 @@ def run_relay(input_depth: int, lean: bool) -> int:
 
 # Publisher ----------------------------------------------------------------------------
 
-def run_publisher(rate: float, segments: Sequence[str], segment_s: float) -> int:
+def run_publisher(rate: float, segments: Sequence[str], segment_s: float,
+                  load_every: int = 1) -> int:
     """
     Publish load then slip for every wheel at ``rate`` Hz, one segment per target name.
+
+    The load only at every ``load_every``-th tick (a stack whose loads come at a lower
+    rate than its slips), with that tick's stamp.
 
     Prints ``start <i>`` and ``end <i> <sent per wheel> <late ticks>`` for each segment.
     """
@@ -177,7 +182,8 @@ def run_publisher(rate: float, segments: Sequence[str], segment_s: float) -> int
                 load.wrench.force.z = 4000.0 + 1000.0 * math.sin(phase)
                 slip.vector.x = -0.15 * (1.0 + math.sin(phase)) / 2.0
                 slip.vector.y = 0.08 * math.cos(phase)
-                load_pub.publish(load)
+                if tick % load_every == 0:
+                    load_pub.publish(load)
                 slip_pub.publish(slip)
         time.sleep(0.5)  # let the target drain before the next segment
         print(f'end {index} {ticks} {late}', flush=True)
@@ -248,11 +254,13 @@ def _stop(process: subprocess.Popen, grace_s: float = 0.0) -> None:
 
 
 def measure(rate: float, segments: Sequence[str], segment_s: float, model: str,
-            input_depth: int, node_parameters: Sequence[str] = ()) -> Dict[str, dict]:
+            input_depth: int, node_parameters: Sequence[str] = (),
+            load_every: int = 1) -> Dict[str, dict]:
     """
     Run the segments; return per target: sent, received, cpu_s, latency_ns, late.
 
-    ``node_parameters``: more ``name:=value`` parameters of the node.
+    ``node_parameters``: more ``name:=value`` parameters of the node; ``load_every``: a
+    load at every that many slips.
 
     The node's entry also has ``stale`` and ``rejected``, from its last diagnostics.
     """
@@ -286,7 +294,8 @@ def measure(rate: float, segments: Sequence[str], segment_s: float, model: str,
             executor.spin_once(timeout_sec=0.05)
         publisher = subprocess.Popen(
             [sys.executable, here, 'publish', '--rate', str(rate), '--segment-duration',
-             str(segment_s), '--segments', *segments], stdout=subprocess.PIPE, text=True)
+             str(segment_s), '--load-every', str(load_every), '--segments', *segments],
+            stdout=subprocess.PIPE, text=True)
         lines = _lines(publisher.stdout)
         done = 0
         cpu_start = 0.0
@@ -370,6 +379,9 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
                         help='input_depth of the node and the relay (the node default: 5)')
     parser.add_argument('--batch-size', type=int,
                         help="the node's batch_size (default: the node's default)")
+    parser.add_argument('--load-every', type=int, default=1,
+                        help='send a load at every N-th slip only (loads at rate / N, '
+                        'stamped as that slip): a stack with lower-rate loads')
     parser.add_argument('--segments', nargs='*', help=argparse.SUPPRESS)
     parser.add_argument('--segment-duration', type=float, help=argparse.SUPPRESS)
     args = parser.parse_args(argv)
@@ -379,7 +391,8 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     if args.role == 'relay':
         return run_relay(args.input_depth, args.lean)
     if args.role == 'publish':
-        return run_publisher(args.rate, args.segments, args.segment_duration)
+        return run_publisher(args.rate, args.segments, args.segment_duration,
+                             args.load_every)
 
     if args.blocks > 0:
         main_run(args)
@@ -400,11 +413,11 @@ def main_run(args: argparse.Namespace) -> None:
     segment_s = args.duration / (len(segments) // len(TARGET_NAMES))
     print(f'{len(WHEELS)} wheels x {args.rate:g} Hz x {args.duration:g} s per target '
           f'({len(segments)} segments of {segment_s:g} s), model {args.model}, input_depth '
-          f'{args.input_depth}, node parameters {node_parameters(args) or "default"}, '
-          f'ROS_DOMAIN_ID {os.environ["ROS_DOMAIN_ID"]}, load average '
+          f'{args.input_depth}, a load at every {args.load_every} slip(s), node parameters '
+          f'{node_parameters(args) or "default"}, ROS_DOMAIN_ID {os.environ["ROS_DOMAIN_ID"]}, load average '
           f'(1 min) {os.getloadavg()[0]:.2f}', flush=True)
     results = measure(args.rate, segments, segment_s, args.model, args.input_depth,
-                      node_parameters(args))
+                      node_parameters(args), args.load_every)
     f = {target: figures(result) for target, result in results.items()}
     late = ', '.join(f'{TARGET_NAMES[t]} {r["late"]}' for t, r in results.items())
     print(f'\nslip messages sent to each: {results["node"]["sent"]}; publisher ticks late '
@@ -433,7 +446,7 @@ def search(args: argparse.Namespace) -> None:
     best = None
     for rate in args.rates:
         result = measure(rate, ['node'], args.search_duration, args.model,
-                         args.input_depth, node_parameters(args))['node']
+                         args.input_depth, node_parameters(args), args.load_every)['node']
         f = figures(result)
         print(f'| {rate:g} | {result["sent"]} | {f["lost"]} | {result["stale"]} | '
               f'{f["cpu_us"]:.0f} | {f["median_ms"]:.2f} | {f["p99_ms"]:.2f} |', flush=True)
