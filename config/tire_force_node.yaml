@@ -20,12 +20,13 @@
     # Wheel-plane speed u in m/s used for a slip message when its wheel has no W/velocity within
     #   velocity_timeout of it (none yet, or only older ones); allowed: [0, 150]
     speed: 15.0
-    # Longest time in s between a slip message and its wheel's latest load (by header stamps; by
-    #   arrival time when a stamp is zero); older loads make the slip stale; allowed: [0, 86400]
+    # Longest time in s a slip message's load may be older than the slip: the load of its own
+    #   header stamp, else the latest one before it (by arrival time when a stamp is zero); without
+    #   one the slip is stale; allowed: [0, 86400]
     load_timeout: 0.1
-    # Longest time in s between a slip message and its wheel's latest W/velocity (by header stamps;
-    #   by arrival time when a stamp is zero); with an older one the parameter speed is used and
-    #   the slip counts as stale_velocity; allowed: [0, 86400]
+    # Longest time in s a slip message's W/velocity may be older than the slip: the one of its own
+    #   header stamp, else the latest one before it (by arrival time when a stamp is zero); without
+    #   one the parameter speed is used and the slip counts as stale_velocity; allowed: [0, 86400]
     velocity_timeout: 0.5
     # Most slip messages answered by one model call. Slips of different wheels wait until the batch
     #   holds batch_size (or one per wheel), a wheel sends its next slip, a parameter changes, or 1

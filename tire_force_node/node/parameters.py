@@ -92,13 +92,15 @@ NODE_SETTINGS: Tuple[Setting, ...] = (
             'W/velocity within velocity_timeout of it (none yet, or only older ones)',
             unit='m/s', minimum=0.0, maximum=150.0),
     Setting('load_timeout', 0.1,
-            "Longest time in s between a slip message and its wheel's latest load (by header "
-            'stamps; by arrival time when a stamp is zero); older loads make the slip stale',
+            "Longest time in s a slip message's load may be older than the slip: the load of "
+            'its own header stamp, else the latest one before it (by arrival time when a '
+            'stamp is zero); without one the slip is stale',
             unit='s', minimum=0.0, maximum=MAX_TIMEOUT_S),
     Setting('velocity_timeout', 0.5,
-            "Longest time in s between a slip message and its wheel's latest W/velocity (by "
-            'header stamps; by arrival time when a stamp is zero); with an older one the '
-            'parameter speed is used and the slip counts as stale_velocity',
+            "Longest time in s a slip message's W/velocity may be older than the slip: the "
+            'one of its own header stamp, else the latest one before it (by arrival time '
+            'when a stamp is zero); without one the parameter speed is used and the slip '
+            'counts as stale_velocity',
             unit='s', minimum=0.0, maximum=MAX_TIMEOUT_S),
     Setting('batch_size', 2,
             'Most slip messages answered by one model call. Slips of different wheels wait '

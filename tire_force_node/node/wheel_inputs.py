@@ -28,7 +28,7 @@ from typing import Deque, Optional
 
 #: Loads and speeds kept per wheel to find a slip's own stamp among.
 HISTORY = 16
-#: Intervals a stream's period is estimated from (their shortest).
+#: Intervals a stream's period is estimated from (their median).
 PERIOD_INTERVALS = 4
 #: Periods after the latest sample at which the next one is awaited: the next, or the one
 #: after a dropped sample.
@@ -120,9 +120,10 @@ def sample_due(history: Deque[Sample], slip_stamp_ns: int, previous_slip_ns: int
     No for an unstamped slip, when that sample is here, or when a newer one is (samples
     come in stamp order). Else yes when one is due at the slip's stamp: the latest
     sample's stamp plus one or two periods (``DUE_PERIODS``: the next sample, or the one
-    after a dropped one), within 3/4 of the shorter of the samples' and the slips' periods
-    for jitter. The period is the shortest of the last ``PERIOD_INTERVALS`` intervals (a
-    dropped sample does not double it). So the slips between the samples of a slower
+    after a dropped one), within half the shorter of the samples' and the slips' periods
+    for jitter: one slip per due sample. The period is the median of the last
+    ``PERIOD_INTERVALS`` intervals, the lower one of an even count (neither a dropped
+    sample nor a late one moves it much). So the slips between the samples of a slower
     stream never wait, nor, after two periods, those of a stream that stopped. While the
     period is not known (``PERIOD_INTERVALS`` intervals or fewer): yes; ``when_empty``
     with no sample at all.
@@ -140,13 +141,14 @@ def sample_due(history: Deque[Sample], slip_stamp_ns: int, previous_slip_ns: int
         return True  # the period is not known yet
     recent = [history[i].stamp_ns - history[i - 1].stamp_ns
               for i in range(len(history) - PERIOD_INTERVALS, len(history))]
-    period = min((d for d in recent if d > 0), default=0)
+    positive = sorted(d for d in recent if d > 0)
+    period = positive[(len(positive) - 1) // 2] if positive else 0  # the lower median
     if period <= 0:
         return True
     slip_period = slip_stamp_ns - previous_slip_ns if previous_slip_ns else period
     if slip_period <= 0:
         slip_period = period
-    tolerance = min(period, slip_period) * 3 // 4
+    tolerance = min(period, slip_period) // 2
     offset = slip_stamp_ns - latest.stamp_ns
     return any(abs(offset - n * period) <= tolerance for n in DUE_PERIODS)
 
