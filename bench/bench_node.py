@@ -414,8 +414,8 @@ def main_run(args: argparse.Namespace) -> None:
     print(f'{len(WHEELS)} wheels x {args.rate:g} Hz x {args.duration:g} s per target '
           f'({len(segments)} segments of {segment_s:g} s), model {args.model}, input_depth '
           f'{args.input_depth}, a load at every {args.load_every} slip(s), node parameters '
-          f'{node_parameters(args) or "default"}, ROS_DOMAIN_ID {os.environ["ROS_DOMAIN_ID"]}, load average '
-          f'(1 min) {os.getloadavg()[0]:.2f}', flush=True)
+          f'{node_parameters(args) or "default"}, ROS_DOMAIN_ID {os.environ["ROS_DOMAIN_ID"]}, '
+          f'load average (1 min) {os.getloadavg()[0]:.2f}', flush=True)
     results = measure(args.rate, segments, segment_s, args.model, args.input_depth,
                       node_parameters(args), args.load_every)
     f = {target: figures(result) for target, result in results.items()}

@@ -14,6 +14,7 @@ from geometry_msgs.msg import TwistStamped, Vector3Stamped, WrenchStamped
 from rcl_interfaces.msg import Parameter as ParameterMsg
 from rcl_interfaces.srv import GetParameters, SetParameters, SetParametersAtomically
 import rclpy
+from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 from rclpy.qos import QoSProfile, ReliabilityPolicy
@@ -233,3 +234,23 @@ def clean_shm():
     fastdds = Path(sys.executable).with_name('fastdds')
     if fastdds.exists():
         subprocess.run([str(fastdds), 'shm', 'clean'], capture_output=True, timeout=60)
+
+
+@contextlib.contextmanager
+def node_and_probe(namespace):
+    """Yield (a TireForceNode in ``namespace``, a connected Probe) in a context of their own."""
+    from tire_force_node.node import TireForceNode  # the node only for the tests using it
+    with ros_context() as context:
+        executor = SingleThreadedExecutor(context=context)
+        node = TireForceNode(context=context, namespace=namespace)
+        executor.add_node(node)
+        probe = Probe(executor, context=context, namespace=namespace,
+                      target=f'{namespace}/tire_force_node')
+        try:
+            probe.wait_connected()
+            yield node, probe
+        finally:
+            probe.destroy()
+            executor.remove_node(node)
+            node.destroy_node()
+            executor.shutdown()

@@ -10,7 +10,7 @@ import re
 import subprocess
 
 from geometry_msgs.msg import Vector3Stamped
-from node_test_utils import (load_msg, NS, Probe, ros_context, slip_msg,
+from node_test_utils import (load_msg, node_and_probe, NS, ros_context, slip_msg,
                              spin_until, start_node, stop_process)
 import pytest
 from rclpy.executors import SingleThreadedExecutor
@@ -32,20 +32,8 @@ MAX_FILE_BYTES = 4 * 1024 * 1024
 
 @pytest.fixture(scope='module')
 def system():
-    with ros_context() as context:
-        executor = SingleThreadedExecutor(context=context)
-        node = TireForceNode(context=context, namespace='/hard')
-        executor.add_node(node)
-        probe = Probe(executor, context=context, namespace='/hard',
-                      target='/hard/tire_force_node')
-        try:
-            probe.wait_connected()
-            yield node, probe
-        finally:
-            probe.destroy()
-            executor.remove_node(node)
-            node.destroy_node()
-            executor.shutdown()
+    with node_and_probe('/hard') as pair:
+        yield pair
 
 
 _stamp = [2000 * NS]

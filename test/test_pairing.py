@@ -9,15 +9,13 @@ taken after it; ``tire_force_replay`` counts the slips that met a load of anothe
 import re
 
 from bag_test_utils import make_drive_bag, NS
-from node_test_utils import (load_msg, Probe, ros_context, slip_msg, spin_for, spin_until,
+from node_test_utils import (load_msg, node_and_probe, slip_msg, spin_until,
                              start_node, stop_process)
 import numpy as np
 import pytest
-from rclpy.executors import SingleThreadedExecutor
 from tire_force_node.bag import replay
 from tire_force_node.bag.decode import TopicData
 from tire_force_node.bag.samples import pair_inputs
-from tire_force_node.node import TireForceNode
 from tire_force_node.node.wheel_inputs import HISTORY, PERIOD_INTERVALS, WheelInputs
 
 MS = 1_000_000
@@ -152,20 +150,8 @@ def test_offline_pairing_is_the_nodes_with_slips_taken_before_their_loads(load_e
 
 @pytest.fixture(scope='module')
 def system():
-    with ros_context() as context:
-        executor = SingleThreadedExecutor(context=context)
-        node = TireForceNode(context=context, namespace='/pairing')
-        executor.add_node(node)
-        probe = Probe(executor, context=context, namespace='/pairing',
-                      target='/pairing/tire_force_node')
-        try:
-            probe.wait_connected()
-            yield node, probe
-        finally:
-            probe.destroy()
-            executor.remove_node(node)
-            node.destroy_node()
-            executor.shutdown()
+    with node_and_probe('/pairing') as pair:
+        yield pair
 
 
 def test_a_slip_taken_before_its_own_load_waits_for_it(system):

@@ -11,7 +11,7 @@ pytestmark = pytest.mark.ros
 
 @pytest.fixture
 def running_node(tmp_path):
-    """A tire_force_node of the default name, model dugoff, as a user left it running."""
+    """Run a tire_force_node of the default name, model dugoff, as a user left it running."""
     process = start_node(tmp_path / 'node.log', '-p', 'model:=dugoff')
     yield process
     stop_process(process)

@@ -26,6 +26,10 @@ one in the post-set callback, once rclpy has accepted the set. Messages and para
 services run in one SingleThreadedExecutor, so a message sees either the old or the new
 state.
 
+A slip is paired with the load and speed of its own stamp (:mod:`wheel_inputs`); when the
+executor takes it before a load or speed of its stamp that is due, it is held until that
+arrives, the wheel's next slip arrives, or PAIR_WAIT_S has passed.
+
 Accepted slips are queued with the state of their arrival and answered in batches (one
 vectorized model call per batch, :mod:`tire_force_node.node.batch`): when the batch holds
 ``batch_size`` slips (at most one per wheel), when a wheel's next slip comes, before a

@@ -21,9 +21,8 @@ import math
 import re
 from typing import Any, Dict, Iterator, Mapping, Optional, Sequence, Tuple
 
-from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor
-
 import numpy as np
+from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor
 from tire_force_node.common.text import quote
 from tire_force_node.models import model_class, MODEL_CLASSES, MODEL_NAMES
 from tire_force_node.models.base import Parameter, TireModel

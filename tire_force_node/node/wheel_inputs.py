@@ -152,5 +152,6 @@ def sample_due(history: Deque[Sample], slip_stamp_ns: int, previous_slip_ns: int
     offset = slip_stamp_ns - latest.stamp_ns
     return any(abs(offset - n * period) <= tolerance for n in DUE_PERIODS)
 
+
 def _value(sample: Optional[Sample]) -> Optional[float]:
     return None if sample is None else sample.value
