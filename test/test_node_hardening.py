@@ -17,7 +17,8 @@ from rclpy.executors import SingleThreadedExecutor
 from rclpy.qos import QoSProfile, ReliabilityPolicy
 from rclpy.serialization import serialize_message
 from tire_force_node.models import make_model
-from tire_force_node.models.mf61.model import DATA_DIR, DEFAULT_TIR_FILE
+from tire_force_node.models.mf61.model import DEFAULT_TIR_FILE
+from tire_force_node.models.tir_model import DATA_DIR
 from tire_force_node.node import TireForceNode
 from tire_force_node.node.diagnostics import Throttle
 

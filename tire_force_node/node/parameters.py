@@ -389,7 +389,8 @@ def check_probe_points(model: TireModel) -> None:
     """Raise ``ValueError`` when ``model`` gives a non-finite force at a probe point."""
     inputs = np.array(PROBE_POINTS, dtype=float)
     try:
-        results = np.array(model.forces(*inputs), dtype=float)
+        with np.errstate(all='ignore'):  # a non-finite result is the answer, not a warning
+            results = np.array(model.forces(*inputs), dtype=float)
     except Exception as error:  # any failure of the equations refuses the set
         raise ValueError(f'{model.NAME}: these parameters fail at the probe inputs '
                          f'({type(error).__name__}: {str(error)[:80]})') from None
