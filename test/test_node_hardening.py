@@ -261,8 +261,10 @@ def _run_node(tmp_path, *ros_args):
 @pytest.mark.parametrize('args, needle', [
     (['-p', 'mf61.tir_file:=~nosuchuser/x.tir'], 'tir_file: cannot use'),
     (['-p', 'load_timeout:=1.0e300'], 'load_timeout'),
+    (['-p', 'model:=' + 'm' * 20000], 'model'),
 ])
 def test_bad_start_values_end_the_node_with_one_fatal_line(tmp_path, args, needle):
     code, log = _run_node(tmp_path, *args)
     assert code == 1, log
     assert 'Traceback' not in log and log.count('[FATAL]') == 1 and needle in log, log
+    assert len(log) < 500 and 'm' * 41 not in log

@@ -64,6 +64,12 @@ MESSAGE_CLASSES = {'slip': Vector3Stamped, 'load': WrenchStamped, 'velocity': Tw
 SPIN_S = 0.005
 #: How long the replay looks for a running node of its node's name before starting one, s.
 NAMESAKE_WAIT_S = 1.0
+#: How long after its start the replay keeps counting the nodes of its node's name (one
+#: more is a namesake), s: Fast DDS on localhost can take one announcement period (3 s)
+#: to discover a participant.
+NAMESAKE_SETTLE_S = 5.0
+#: Least time between the player's start and the check of the W/force publishers, s.
+GRAPH_SETTLE_S = 1.0
 #: What the ROS graph shows for a node it has not discovered yet.
 UNKNOWN_NODE = '_NODE_NAME_UNKNOWN_'
 #: Exit code when the replay finished but expected answers never came.
@@ -271,6 +277,7 @@ class Player:
         self.executor = SingleThreadedExecutor(context=context)
         self.executor.add_node(self.node)
         self.target = f'{namespace}/{node_name}'
+        self.created = time.monotonic()
         self.node_name, self.namespace = node_name, namespace or '/'
         self.set_client = self.node.create_client(SetParameters,
                                                   f'{self.target}/set_parameters')
@@ -313,7 +320,9 @@ class Player:
         """Raise ``ToolError`` unless the target alone publishes each ``W/force``."""
         for topic, found in self.force_publishers(wheels).items():
             if found != [self.target]:
-                raise ToolError(f'{topic} is published by {", ".join(found) or "no node"}, '
+                names = ['a node the graph does not name yet' if UNKNOWN_NODE in name
+                         else name for name in found]
+                raise ToolError(f'{topic} is published by {", ".join(names) or "no node"}, '
                                 f'not by {self.target} alone: its outputs could not be told '
                                 'apart')
 
@@ -489,6 +498,22 @@ def refuse_namesake(player: Player, wait_s: float) -> None:
         player.spin(0.02)
 
 
+def watch_namesakes(player: Player, settle_s: float, node: NodeProcess) -> None:
+    """
+    Raise ``ToolError`` if the graph shows two nodes of the target's name (ours and another).
+
+    Watched until ``settle_s`` after the player started: whichever is discovered first,
+    the count reaches two once both are.
+    """
+    while True:
+        if player.namesakes() > 1:
+            raise ToolError(_namesake_text(player))
+        if time.monotonic() > player.created + settle_s:
+            return
+        node.check_alive()
+        player.spin(0.02)
+
+
 def _check_arguments(args: argparse.Namespace) -> None:
     """Check the options that argparse cannot, before anything starts."""
     check_output_dir(args.out, args.overwrite, 'metadata.yaml', 'a bag')
@@ -517,9 +542,10 @@ def run(args: argparse.Namespace) -> Stats:
                 node = NodeProcess(args.params_file, args.node_name, namespace)
             player.wait_for(player.services_ready, args.discovery_timeout,
                             'parameter services', node)
-            if player.namesakes() > 1:
-                raise ToolError(_namesake_text(player) if node is not None else
-                                f'{player.namesakes()} nodes named {player.target} are '
+            if node is not None:
+                watch_namesakes(player, NAMESAKE_SETTLE_S, node)
+            elif player.namesakes() > 1:
+                raise ToolError(f'{player.namesakes()} nodes named {player.target} are '
                                 'running: stop one, or use --node-name')
             settings = player.get(['wheels', 'model', 'speed', 'load_timeout',
                                    'velocity_timeout'], args.timeout)
@@ -530,10 +556,10 @@ def run(args: argparse.Namespace) -> Stats:
             player.open_topics(wheels, kinds)
             player.wait_for(player.topics_matched, args.discovery_timeout,
                             'input subscriptions and force publishers', node)
-            player.wait_for(lambda: player.publishers_known(wheels), args.discovery_timeout,
+            # Discovery of every other peer takes a moment more than the node's topics.
+            player.wait_for(lambda: player.publishers_known(wheels) and time.monotonic()
+                            > player.created + GRAPH_SETTLE_S, args.discovery_timeout,
                             'names of the force publishers', node)
-            if node is not None and player.namesakes() > 1:
-                raise ToolError(_namesake_text(player))
             player.check_force_publishers(wheels)
             return _play(args, player, node, groups, settings, bag, wheels)
         finally:
@@ -629,6 +655,8 @@ def _play(args: argparse.Namespace, player: Player, node: Optional[NodeProcess],
         while time.monotonic() < end:
             player.spin(0.02)
         replay.collect()
+        # Again before OUT is kept: a publisher the graph showed only during the replay.
+        player.check_force_publishers(wheels)
     return stats
 
 

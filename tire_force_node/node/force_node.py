@@ -40,6 +40,7 @@ first.
 from __future__ import annotations
 
 from functools import partial
+import re
 import signal
 import sys
 import time
@@ -63,7 +64,7 @@ from rclpy.serialization import deserialize_message
 from rclpy.signals import SignalHandlerOptions
 from rclpy.subscription import Subscription
 
-from tire_force_node.common.text import one_line
+from tire_force_node.common.text import one_line, quote
 from tire_force_node.messages import cdr, conversion
 from tire_force_node.models import TireModel
 from tire_force_node.node import arguments, batch, endpoint_check
@@ -574,6 +575,14 @@ def read_input(data: bytes, from_cdr: Callable[[bytes], Value], msg_type: Any,
         return from_msg(msg)
 
 
+#: rclpy's text of a refused start value quotes the whole value: it is cut to a quote.
+_RCLPY_VALUE = re.compile(r'Invalid parameter value \((.*?)\) for parameter', re.DOTALL)
+
+
+def _short_value(match: 're.Match[str]') -> str:
+    return f'Invalid parameter value {quote(match.group(1))} for parameter'
+
+
 def _stamp_text(stamp_ns: int) -> str:
     sec, nanosec = conversion.stamp_fields(stamp_ns)
     return f'stamp {sec}.{nanosec:09d}'
@@ -616,7 +625,8 @@ def main(args: Optional[Sequence[str]] = None) -> int:
         try:
             node = TireForceNode()
         except (ValueError, ParameterException) as error:
-            rclpy.logging.get_logger(NODE_NAME).fatal(f'invalid parameters: {error}')
+            rclpy.logging.get_logger(NODE_NAME).fatal(
+                f'invalid parameters: {one_line(_RCLPY_VALUE.sub(_short_value, str(error)))}')
             return 1
         run(node, stop_requested)
         return 0
