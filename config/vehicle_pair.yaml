@@ -136,14 +136,15 @@ tire_force_node:
     # Also publish W/force/<model> for every model, for side-by-side comparison
     publish_all_models: false
     # Wheel-plane speed u in m/s used for a slip message when its wheel has no W/velocity within
-    #   velocity_timeout of it (none yet, or only older ones); allowed: [0, inf]
+    #   velocity_timeout of it (none yet, or only older ones); allowed: [0, 150]
     speed: 15.0
-    # Longest time in s between a slip message and its wheel's latest load (by header stamps; by
-    #   arrival time when a stamp is zero); older loads make the slip stale; allowed: [0, inf]
+    # Longest time in s a slip message's load may be older than the slip: the load of its own
+    #   header stamp, else the latest one before it (by arrival time when a stamp is zero); without
+    #   one the slip is stale; allowed: [0, 86400]
     load_timeout: 0.1
-    # Longest time in s between a slip message and its wheel's latest W/velocity (by header stamps;
-    #   by arrival time when a stamp is zero); with an older one the parameter speed is used and
-    #   the slip counts as stale_velocity; allowed: [0, inf]
+    # Longest time in s a slip message's W/velocity may be older than the slip: the one of its own
+    #   header stamp, else the latest one before it (by arrival time when a stamp is zero); without
+    #   one the parameter speed is used and the slip counts as stale_velocity; allowed: [0, 86400]
     velocity_timeout: 0.5
     # Most slip messages answered by one model call. Slips of different wheels wait until the batch
     #   holds batch_size (or one per wheel), a wheel sends its next slip, a parameter changes, or 1
@@ -156,24 +157,28 @@ tire_force_node:
     #   best_effort, reliable
     input_reliability: best_effort
     # QoS history depth (keep last) of each input subscription, messages (read-only); allowed: [1,
-    #   100000]
+    #   1000]
     input_depth: 5
     # QoS reliability of the W/force publishers (read-only); allowed: one of reliable, best_effort
     output_reliability: reliable
     # QoS history depth (keep last) of each output publisher, messages (read-only); allowed: [1,
-    #   100000]
+    #   1000]
     output_depth: 10
     front_left:
-      # frame_id of the front_left/force outputs (a non-empty string)
+      # frame_id of the front_left/force outputs; allowed: a TF frame name of at most 256
+      #   characters: letters, digits, _ and / between names, no leading /
       frame_id: front_left
     front_right:
-      # frame_id of the front_right/force outputs (a non-empty string)
+      # frame_id of the front_right/force outputs; allowed: a TF frame name of at most 256
+      #   characters: letters, digits, _ and / between names, no leading /
       frame_id: front_right
     rear_left:
-      # frame_id of the rear_left/force outputs (a non-empty string)
+      # frame_id of the rear_left/force outputs; allowed: a TF frame name of at most 256
+      #   characters: letters, digits, _ and / between names, no leading /
       frame_id: rear_left
     rear_right:
-      # frame_id of the rear_right/force outputs (a non-empty string)
+      # frame_id of the rear_right/force outputs; allowed: a TF frame name of at most 256
+      #   characters: letters, digits, _ and / between names, no leading /
       frame_id: rear_right
     magic_formula:
       # magic_formula: Coefficient source: bakker1987 (load-dependent table) or fixed (the b*, c*,
@@ -183,57 +188,59 @@ tire_force_node:
       #   unit: dimensionless; allowed: (0, 3]
       friction_scale: 1.0
       # magic_formula: fixed set: stiffness factor B of Fx(kappa), per unit slip ratio; unit: per
-      #   unit slip ratio; allowed: (0, inf]
+      #   unit slip ratio; allowed: (0, 1e+09]
       bx: 18.433687525905302
       # magic_formula: fixed set: shape factor C of Fx(kappa); unit: dimensionless; allowed: (0, 4]
       cx: 1.65
-      # magic_formula: fixed set: peak factor D of Fx(kappa), N; unit: N; allowed: [0, inf]
+      # magic_formula: fixed set: peak factor D of Fx(kappa), N; unit: N; allowed: [0, 1e+09]
       dx: 4235.2
       # magic_formula: fixed set: curvature factor E of Fx(kappa) (E <= 1); unit: dimensionless;
-      #   allowed: [-inf, 1]
+      #   allowed: [-1e+09, 1]
       ex: 0.614
-      # magic_formula: fixed set: horizontal shift Sh of Fx(kappa), 1; unit: 1; allowed: [-inf,
-      #   inf]
+      # magic_formula: fixed set: horizontal shift Sh of Fx(kappa), 1; unit: 1; allowed: [-1e+09,
+      #   1e+09]
       shx: 0.0
-      # magic_formula: fixed set: vertical shift Sv of Fx(kappa), N; unit: N; allowed: [-inf, inf]
+      # magic_formula: fixed set: vertical shift Sv of Fx(kappa), N; unit: N; allowed: [-1e+09,
+      #   1e+09]
       svx: 0.0
       # magic_formula: fixed set: stiffness factor B of -Fy(alpha), 1/rad; unit: 1/rad; allowed:
-      #   (0, inf]
+      #   (0, 1e+09]
       by: 12.269243877189767
       # magic_formula: fixed set: shape factor C of -Fy(alpha); unit: dimensionless; allowed: (0,
       #   4]
       cy: 1.3
-      # magic_formula: fixed set: peak factor D of -Fy(alpha), N; unit: N; allowed: [0, inf]
+      # magic_formula: fixed set: peak factor D of -Fy(alpha), N; unit: N; allowed: [0, 1e+09]
       dy: 3690.4
       # magic_formula: fixed set: curvature factor E of -Fy(alpha) (E <= 1); unit: dimensionless;
-      #   allowed: [-inf, 1]
+      #   allowed: [-1e+09, 1]
       ey: -0.709
       # magic_formula: fixed set: horizontal shift Sh of -Fy(alpha), rad; unit: rad; allowed:
-      #   [-inf, inf]
+      #   [-1e+09, 1e+09]
       shy: 0.0
-      # magic_formula: fixed set: vertical shift Sv of -Fy(alpha), N; unit: N; allowed: [-inf, inf]
+      # magic_formula: fixed set: vertical shift Sv of -Fy(alpha), N; unit: N; allowed: [-1e+09,
+      #   1e+09]
       svy: 0.0
       # magic_formula: fixed set: stiffness factor B of Mz(alpha), 1/rad; unit: 1/rad; allowed: (0,
-      #   inf]
+      #   1e+09]
       bz: 11.881927067517562
       # magic_formula: fixed set: shape factor C of Mz(alpha); unit: dimensionless; allowed: (0, 4]
       cz: 2.4
-      # magic_formula: fixed set: peak factor D of Mz(alpha), N*m; unit: N*m; allowed: [0, inf]
+      # magic_formula: fixed set: peak factor D of Mz(alpha), N*m; unit: N*m; allowed: [0, 1e+09]
       dz: 52.64
       # magic_formula: fixed set: curvature factor E of Mz(alpha) (E <= 1); unit: dimensionless;
-      #   allowed: [-inf, 1]
+      #   allowed: [-1e+09, 1]
       ez: -2.588
-      # magic_formula: fixed set: horizontal shift Sh of Mz(alpha), rad; unit: rad; allowed: [-inf,
-      #   inf]
+      # magic_formula: fixed set: horizontal shift Sh of Mz(alpha), rad; unit: rad; allowed:
+      #   [-1e+09, 1e+09]
       shz: 0.0
-      # magic_formula: fixed set: vertical shift Sv of Mz(alpha), N*m; unit: N*m; allowed: [-inf,
-      #   inf]
+      # magic_formula: fixed set: vertical shift Sv of Mz(alpha), N*m; unit: N*m; allowed: [-1e+09,
+      #   1e+09]
       svz: 0.0
     dugoff:
       # dugoff: Longitudinal slip stiffness Ca (force per unit slip ratio), N; unit: N; allowed:
-      #   (0, inf]
+      #   (0, 1e+09]
       longitudinal_stiffness: 80000.0
-      # dugoff: Cornering stiffness Cb, N/rad; unit: N/rad; allowed: (0, inf]
+      # dugoff: Cornering stiffness Cb, N/rad; unit: N/rad; allowed: (0, 1e+09]
       cornering_stiffness: 26000.0
       # dugoff: Peak road friction coefficient at zero sliding speed; unit: dimensionless; allowed:
       #   (0, 3]
@@ -243,9 +250,9 @@ tire_force_node:
       friction_reduction: 0.0115
     modified_dugoff:
       # modified_dugoff: Longitudinal slip stiffness Ca (force per unit slip ratio), N; unit: N;
-      #   allowed: (0, inf]
+      #   allowed: (0, 1e+09]
       longitudinal_stiffness: 80000.0
-      # modified_dugoff: Cornering stiffness Cb, N/rad; unit: N/rad; allowed: (0, inf]
+      # modified_dugoff: Cornering stiffness Cb, N/rad; unit: N/rad; allowed: (0, 1e+09]
       cornering_stiffness: 26000.0
       # modified_dugoff: Peak road friction coefficient at zero sliding speed; unit: dimensionless;
       #   allowed: (0, 3]
@@ -254,25 +261,25 @@ tire_force_node:
       #   allowed: [0, 1]
       friction_reduction: 0.0115
       # modified_dugoff: g_x: constant part of the kappa^2 coefficient; unit: dimensionless;
-      #   allowed: [-inf, inf]
+      #   allowed: [-1e+09, 1e+09]
       gx_quadratic: 1.15
       # modified_dugoff: g_x: mu part of the kappa^2 coefficient; unit: dimensionless; allowed:
-      #   [-inf, inf]
+      #   [-1e+09, 1e+09]
       gx_quadratic_mu: 0.75
       # modified_dugoff: g_x: constant part of the |kappa| coefficient; unit: dimensionless;
-      #   allowed: [-inf, inf]
+      #   allowed: [-1e+09, 1e+09]
       gx_linear: 1.63
       # modified_dugoff: g_x: mu part of the |kappa| coefficient; unit: dimensionless; allowed:
-      #   [-inf, inf]
+      #   [-1e+09, 1e+09]
       gx_linear_mu: 0.75
       # modified_dugoff: g_x: value at zero slip (stiffness factor); unit: dimensionless; allowed:
-      #   [0, inf]
+      #   [0, 1e+09]
       gx_constant: 1.5
       # modified_dugoff: g_y: |tan(alpha)| coefficient is (mu - gy_linear); unit: dimensionless;
-      #   allowed: [-inf, inf]
+      #   allowed: [-1e+09, 1e+09]
       gy_linear: 1.6
       # modified_dugoff: g_y: value at zero slip angle (stiffness factor); unit: dimensionless;
-      #   allowed: [0, inf]
+      #   allowed: [0, 1e+09]
       gy_constant: 1.5
     mf61:
       # mf61: Tyre property file (.tir, FITTYP 61 or 62): the name of a shipped file
