@@ -19,20 +19,20 @@ tire_slip_estimator:
     #   match the force node's wheels; allowed: a list of strings
     wheels: [front_left, front_right, rear_left, rear_right]
     # Wheel-centre speed below which slip ratio and slip angle are brought smoothly to 0 (and the
-    #   slip-ratio denominator never falls below); unit: m/s; allowed: (0, inf)
+    #   slip-ratio denominator never falls below); unit: m/s; allowed: (0, 50]
     min_speed: 1.0
     # Longest distance between a joint_states stamp and the IMU samples used for it (by header
-    #   stamps); farther ones are stale: no output; unit: s; allowed: (0, inf)
+    #   stamps); farther ones are stale: no output; unit: s; allowed: (0, 86400]
     imu_timeout: 0.1
     # Longest distance between a joint_states stamp and the odometry samples used for it (by header
-    #   stamps); farther ones are stale: no output; unit: s; allowed: (0, inf)
+    #   stamps); farther ones are stale: no output; unit: s; allowed: (0, 86400]
     odom_timeout: 0.1
     # Where the yaw rate comes from: the IMU's angular_velocity.z or the odometry's
     #   twist.angular.z; allowed: one of imu, odom
     yaw_rate_source: imu
     # Longest wait of a joint_states message for an IMU and an odometry sample at or after its
     #   stamp (steady clock); then it is decided with the samples there are (the latest held, or
-    #   stale); unit: s; allowed: [0, inf)
+    #   stale); unit: s; allowed: [0, 1]
     max_wait: 0.05
     # Publish visualization_msgs/MarkerArray arrows of each wheel's Fx, Fy (from the force node's
     #   W/force) at its contact point on markers (read-only); allowed: true or false
@@ -40,30 +40,31 @@ tire_slip_estimator:
     # frame_id of the arrows: the vehicle frame, the odometry child frame whose origin the wheel
     #   positions are measured from; allowed: a string
     marker_frame: base_link
-    # Arrow length per newton of force; unit: m/N; allowed: (0, inf)
+    # Arrow length per newton of force; unit: m/N; allowed: (0, 1]
     marker_scale: 0.0002
     # How often the arrows are published (read-only); unit: Hz; allowed: (0, 100]
     marker_rate: 10.0
     vehicle:
-      # Vehicle mass (sprung and unsprung) carried by the four wheels; unit: kg; allowed: (0, inf)
+      # Vehicle mass (sprung and unsprung) carried by the four wheels; unit: kg; allowed: (0,
+      #   100000]
       mass: 1600.0
-      # Distance from the front to the rear axle; unit: m; allowed: (0, inf)
+      # Distance from the front to the rear axle; unit: m; allowed: (0, 30]
       wheelbase: 2.7
       # Distance from the front axle back to the centre of gravity (at most the wheelbase); unit:
-      #   m; allowed: [0, inf)
+      #   m; allowed: [0, 30]
       cg_to_front_axle: 1.2
-      # Height of the centre of gravity above the ground; unit: m; allowed: [0, inf)
+      # Height of the centre of gravity above the ground; unit: m; allowed: [0, 10]
       cg_height: 0.55
-      # Front track: distance between the front wheels' contact centres; unit: m; allowed: (0, inf)
+      # Front track: distance between the front wheels' contact centres; unit: m; allowed: (0, 10]
       track_front: 1.6
-      # Rear track; unit: m; allowed: (0, inf)
+      # Rear track; unit: m; allowed: (0, 10]
       track_rear: 1.6
       # Share of the lateral load transfer taken by the front axle (its share of the roll
       #   stiffness); default the rear static share cg_to_front_axle / wheelbase; allowed: [0, 1]
       front_roll_share: 0.4444444444444444
       # How far the centre of gravity is ahead of the odometry child frame's origin along x
       #   (negative: behind it); the odometry twist is the velocity of that origin; unit: m;
-      #   allowed: (-inf, inf)
+      #   allowed: [-30, 30]
       reference_to_cg: 0.0
     front_left:
       # JointState name of the front left wheel's rotation joint (velocity in rad/s); allowed: a
@@ -73,7 +74,7 @@ tire_slip_estimator:
       #   steering left, about +z); empty: not steered; allowed: a string
       steering_joint: front_left_steering_joint
       # Effective rolling radius of the front left wheel: omega * radius is its circumferential
-      #   speed; unit: m; allowed: (0, inf)
+      #   speed; unit: m; allowed: (0, 5]
       radius: 0.3
       # Sign of the front left wheel's joint velocity when it rolls forward; allowed: one of 1, -1
       joint_sign: 1
@@ -88,7 +89,7 @@ tire_slip_estimator:
       #   steering left, about +z); empty: not steered; allowed: a string
       steering_joint: front_right_steering_joint
       # Effective rolling radius of the front right wheel: omega * radius is its circumferential
-      #   speed; unit: m; allowed: (0, inf)
+      #   speed; unit: m; allowed: (0, 5]
       radius: 0.3
       # Sign of the front right wheel's joint velocity when it rolls forward; allowed: one of 1, -1
       joint_sign: 1
@@ -103,7 +104,7 @@ tire_slip_estimator:
       #   left, about +z); empty: not steered; allowed: a string
       steering_joint: ''
       # Effective rolling radius of the rear left wheel: omega * radius is its circumferential
-      #   speed; unit: m; allowed: (0, inf)
+      #   speed; unit: m; allowed: (0, 5]
       radius: 0.3
       # Sign of the rear left wheel's joint velocity when it rolls forward; allowed: one of 1, -1
       joint_sign: 1
@@ -118,7 +119,7 @@ tire_slip_estimator:
       #   steering left, about +z); empty: not steered; allowed: a string
       steering_joint: ''
       # Effective rolling radius of the rear right wheel: omega * radius is its circumferential
-      #   speed; unit: m; allowed: (0, inf)
+      #   speed; unit: m; allowed: (0, 5]
       radius: 0.3
       # Sign of the rear right wheel's joint velocity when it rolls forward; allowed: one of 1, -1
       joint_sign: 1

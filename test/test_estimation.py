@@ -283,7 +283,8 @@ def test_defaults_are_the_demo_car_and_the_roll_share_follows_the_cg():
 
 @pytest.mark.parametrize('values, message', [
     ({'vehicle.cg_to_front_axle': 3.0}, 'vehicle.cg_to_front_axle: 3 m is behind'),
-    ({'vehicle.mass': 0.0}, 'vehicle.mass: must be a finite number in (0, inf)'),
+    ({'vehicle.mass': 0.0}, 'vehicle.mass: must be a finite number in (0, 100000]'),
+    ({'vehicle.mass': 1e300}, 'vehicle.mass: must be a finite number in (0, 100000]'),
     ({'front_left.joint_sign': 0}, 'front_left.joint_sign: must be a finite number in one '
      'of 1, -1'),
     ({'vehicle.front_roll_share': 1.5}, 'vehicle.front_roll_share'),
@@ -295,6 +296,7 @@ def test_defaults_are_the_demo_car_and_the_roll_share_follows_the_cg():
     ({'min_speed': math.nan}, 'min_speed: must be a finite number'),
 ])
 def test_bad_values_name_the_parameter(values, message):
+    # (issue 11's rule: every number has a finite range, 1e300 included)
     with pytest.raises(ValueError) as error:
         build_config(values)
     assert message in str(error.value)
@@ -344,3 +346,10 @@ def test_the_room_imports_no_ros():
     result = subprocess.run([sys.executable, '-c', code], capture_output=True, text=True,
                             check=True)
     assert result.stdout.strip() == '[]'
+
+
+def test_every_numeric_parameter_has_a_finite_range():
+    from tire_force_node.estimation.parameters import GLOBAL_SPECS, NODE_ONLY_SPECS, wheel_specs
+    for spec in (*GLOBAL_SPECS, *NODE_ONLY_SPECS, *wheel_specs('front_left', 0)):
+        if spec.kind == 'float':
+            assert math.isfinite(spec.minimum) and math.isfinite(spec.maximum), spec.name

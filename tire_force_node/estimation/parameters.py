@@ -127,32 +127,33 @@ GLOBAL_SPECS: Tuple[Spec, ...] = (
          '(read-only). Each wheel has the outputs W/slip, W/load, W/velocity and the '
          "parameters W.*; they must match the force node's wheels", read_only=True),
     _vehicle('mass', 1600.0, 'kg', 'Vehicle mass (sprung and unsprung) carried by the four '
-             'wheels', minimum=0.0, minimum_open=True),
+             'wheels', minimum=0.0, minimum_open=True, maximum=100000.0),
     _vehicle('wheelbase', 2.7, 'm', 'Distance from the front to the rear axle',
-             minimum=0.0, minimum_open=True),
+             minimum=0.0, minimum_open=True, maximum=30.0),
     _vehicle('cg_to_front_axle', 1.2, 'm', 'Distance from the front axle back to the '
-             'centre of gravity (at most the wheelbase)', minimum=0.0),
+             'centre of gravity (at most the wheelbase)', minimum=0.0, maximum=30.0),
     _vehicle('cg_height', 0.55, 'm', 'Height of the centre of gravity above the ground',
-             minimum=0.0),
+             minimum=0.0, maximum=10.0),
     _vehicle('track_front', 1.6, 'm', "Front track: distance between the front wheels' "
-             'contact centres', minimum=0.0, minimum_open=True),
-    _vehicle('track_rear', 1.6, 'm', 'Rear track', minimum=0.0, minimum_open=True),
+             'contact centres', minimum=0.0, minimum_open=True, maximum=10.0),
+    _vehicle('track_rear', 1.6, 'm', 'Rear track', minimum=0.0, minimum_open=True,
+             maximum=10.0),
     _vehicle('front_roll_share', None, '', 'Share of the lateral load transfer taken by '
              'the front axle (its share of the roll stiffness); default the rear static '
              'share cg_to_front_axle / wheelbase', minimum=0.0, maximum=1.0),
     _vehicle('reference_to_cg', 0.0, 'm', 'How far the centre of gravity is ahead of the '
              "odometry child frame's origin along x (negative: behind it); the odometry "
-             'twist is the velocity of that origin'),
+             'twist is the velocity of that origin', minimum=-30.0, maximum=30.0),
     Spec('min_speed', 'float', 1.0, 'm/s', 'Wheel-centre speed below which slip ratio and slip '
          'angle are brought smoothly to 0 (and the slip-ratio denominator never falls '
-         'below)', minimum=0.0, minimum_open=True),
+         'below)', minimum=0.0, minimum_open=True, maximum=50.0),
     Spec('imu_timeout', 'float', 0.1, 's', 'Longest distance between a joint_states stamp '
          'and the IMU samples used for it (by header stamps); farther ones are stale: no '
          'output',
-         minimum=0.0, minimum_open=True),
+         minimum=0.0, minimum_open=True, maximum=86400.0),
     Spec('odom_timeout', 'float', 0.1, 's', 'Longest distance between a joint_states stamp '
          'and the odometry samples used for it (by header stamps); farther ones are stale: '
-         'no output', minimum=0.0, minimum_open=True),
+         'no output', minimum=0.0, minimum_open=True, maximum=86400.0),
     Spec('yaw_rate_source', 'string', 'imu', '', "Where the yaw rate comes from: the IMU's "
          "angular_velocity.z or the odometry's twist.angular.z", choices=YAW_RATE_SOURCES),
 )
@@ -162,14 +163,14 @@ GLOBALS: Mapping[str, Spec] = {spec.name: spec for spec in GLOBAL_SPECS}
 NODE_ONLY_SPECS: Tuple[Spec, ...] = (
     Spec('max_wait', 'float', 0.05, 's', 'Longest wait of a joint_states message for an IMU '
          'and an odometry sample at or after its stamp (steady clock); then it is decided '
-         'with the samples there are (the latest held, or stale)', minimum=0.0),
+         'with the samples there are (the latest held, or stale)', minimum=0.0, maximum=1.0),
     Spec('publish_markers', 'bool', False, '', 'Publish visualization_msgs/MarkerArray arrows '
          "of each wheel's Fx, Fy (from the force node's W/force) at its contact point on markers "
          '(read-only)', read_only=True),
     Spec('marker_frame', 'string', 'base_link', '', 'frame_id of the arrows: the vehicle '
          'frame, the odometry child frame whose origin the wheel positions are measured from'),
     Spec('marker_scale', 'float', 0.0002, 'm/N', 'Arrow length per newton of force',
-         minimum=0.0, minimum_open=True),
+         minimum=0.0, minimum_open=True, maximum=1.0),
     Spec('marker_rate', 'float', 10.0, 'Hz', 'How often the arrows are published (read-only)',
          minimum=0.0, minimum_open=True, maximum=100.0, read_only=True),
 )
@@ -190,7 +191,7 @@ def wheel_specs(wheel: str, role: int) -> Tuple[Spec, ...]:
              'in rad, positive steering left, about +z); empty: not steered'),
         Spec(f'{wheel}.radius', 'float', 0.3, 'm', f'Effective rolling radius of the '
              f'{ROLES[role]} wheel: omega * radius is its circumferential speed',
-             minimum=0.0, minimum_open=True),
+             minimum=0.0, minimum_open=True, maximum=5.0),
         Spec(f'{wheel}.joint_sign', 'int', 1, '', f"Sign of the {ROLES[role]} wheel's "
              'joint velocity when it rolls forward', choices=(1, -1)),
         Spec(f'{wheel}.camber', 'float', 0.0, 'rad', f'Static camber (inclination) of the '
