@@ -153,7 +153,7 @@ def load_bag(path: Path, reference: str, namespace: str = '',
         if reference == RECORDED:
             kinds.append('force')
         bag.require(topics.expected_topics(namespace, chosen, kinds),
-                    'the expected topics')
+                    'the expected topics', '--namespace or --wheels')
         optional = [kind for kind in ('velocity', 'force') + truth.TRUTH_KINDS
                     if kind not in kinds]
         wanted = {topic: KINDS[TOPIC_KINDS[kind]]

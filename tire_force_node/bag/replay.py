@@ -62,6 +62,16 @@ NODE_EXECUTABLE = 'tire_force_node'
 KIND_ORDER = {'load': 0, 'velocity': 1, 'slip': 2}
 MESSAGE_CLASSES = {'slip': Vector3Stamped, 'load': WrenchStamped, 'velocity': TwistStamped}
 SPIN_S = 0.005
+#: How long the replay looks for a running node of its node's name before starting one, s.
+NAMESAKE_WAIT_S = 1.0
+#: How long after its start the replay keeps counting the nodes of its node's name (one
+#: more is a namesake), s: Fast DDS on localhost can take one announcement period (3 s)
+#: to discover a participant.
+NAMESAKE_SETTLE_S = 5.0
+#: Least time between the player's start and the check of the W/force publishers, s.
+GRAPH_SETTLE_S = 1.0
+#: What the ROS graph shows for a node it has not discovered yet.
+UNKNOWN_NODE = '_NODE_NAME_UNKNOWN_'
 #: Exit code when the replay finished but expected answers never came.
 EXIT_LOST = 3
 
@@ -78,6 +88,7 @@ class Input:
     raw: bytes
     value: Any = None   # conversion result, None when the node will not answer it
     stale: bool = False  # a valid slip the node will find without a fresh load
+    load: float = math.nan  # Fz (N) the node must publish for a slip: the load it pairs
 
 
 @dataclass
@@ -96,6 +107,8 @@ class Stats:
     expected: int = 0
     answered: int = 0
     lost: int = 0
+    #: Answers whose Fz is not that of the load the pairing rule gives their slip.
+    other_load: int = 0
     unexpected: int = 0
     behind_s: float = 0.0
     copied: int = 0
@@ -104,7 +117,8 @@ class Stats:
 def read_inputs(bag: BagReader, namespace: str, wheels: Sequence[str]) -> List[Group]:
     """Return the bag's inputs for ``wheels`` grouped by stamp, in sending order."""
     expected = topics.expected_topics(namespace, wheels, ['slip', 'load'])
-    bag.require(expected, "the node's input topics")
+    bag.require(expected, "the node's input topics",
+                "--namespace; the wheels are the node's parameter wheels")
     wanted: Dict[str, Tuple[str, str]] = {}
     for wheel in wheels:
         for kind in topics.INPUTS:
@@ -116,10 +130,12 @@ def read_inputs(bag: BagReader, namespace: str, wheels: Sequence[str]) -> List[G
                'velocity': conversion.speed_from_msg}
     inputs = []
     total = sum(bag.counts.get(topic, 0) for topic in wanted)
+    index = dict.fromkeys(wanted, -1)
     with progress(total, f'reading {bag.path.name}') as bar:
         for topic, log_time, raw in bag.messages(list(wanted)):
             wheel, kind = wanted[topic]
-            with reading(bag.path, topic):
+            index[topic] += 1
+            with reading(bag.path, topic, (index[topic], log_time)):
                 message = deserialize(raw, topics.TOPIC_TYPES[kind])
             stamp = message.header.stamp.sec * conversion.NS_PER_S + \
                 message.header.stamp.nanosec
@@ -140,7 +156,7 @@ def read_inputs(bag: BagReader, namespace: str, wheels: Sequence[str]) -> List[G
 
 
 def expected_answers(groups: Sequence[Group], load_timeout_s: float) -> None:
-    """Mark the slips the node will answer, with the node's own freshness rule."""
+    """Mark the slips the node will answer and the Fz of each, by the node's pairing rule."""
     timeout_ns = int(round(load_timeout_s * conversion.NS_PER_S))
     state: Dict[str, WheelInputs] = {}
     for group in groups:
@@ -150,8 +166,12 @@ def expected_answers(groups: Sequence[Group], load_timeout_s: float) -> None:
                 continue
             if item.kind == 'load':
                 wheel.set_load(item.stamp, 0, item.value[1])
-            elif item.kind == 'slip' and wheel.fresh_load(item.stamp, 0, timeout_ns) is None:
-                item.value, item.stale = None, True  # the node stays silent
+            elif item.kind == 'slip':
+                load = wheel.fresh_load(item.stamp, 0, timeout_ns)
+                if load is None:
+                    item.value, item.stale = None, True  # the node stays silent
+                else:
+                    item.load = conversion.published_load(load)
 
 
 def copy_other_topics(bag: BagReader, writer: BagWriter, namespace: str,
@@ -257,6 +277,8 @@ class Player:
         self.executor = SingleThreadedExecutor(context=context)
         self.executor.add_node(self.node)
         self.target = f'{namespace}/{node_name}'
+        self.created = time.monotonic()
+        self.node_name, self.namespace = node_name, namespace or '/'
         self.set_client = self.node.create_client(SetParameters,
                                                   f'{self.target}/set_parameters')
         self.get_client = self.node.create_client(GetParameters,
@@ -277,6 +299,32 @@ class Player:
         self.subscriptions = [self.node.create_subscription(
             WrenchStamped, f'{wheel}/force', lambda raw, w=wheel: self.received.append((w, raw)),
             reliable, raw=True) for wheel in wheels]
+
+    def namesakes(self) -> int:
+        """Return how many nodes of the target's name and namespace the graph shows."""
+        return sum(1 for entry in self.node.get_node_names_and_namespaces()
+                   if entry == (self.node_name, self.namespace))
+
+    def force_publishers(self, wheels: Sequence[str]) -> Dict[str, List[str]]:
+        """Return the nodes (``ns/name``) the graph shows publishing each ``W/force``."""
+        return {topic: [f'{i.node_namespace.rstrip("/")}/{i.node_name}'
+                        for i in self.node.get_publishers_info_by_topic(topic)]
+                for topic in (f'{self.namespace.rstrip("/")}/{w}/force' for w in wheels)}
+
+    def publishers_known(self, wheels: Sequence[str]) -> bool:
+        """Say whether the graph knows the node of every ``W/force`` publisher yet."""
+        return all(UNKNOWN_NODE not in name for names in self.force_publishers(wheels).values()
+                   for name in names)
+
+    def check_force_publishers(self, wheels: Sequence[str]) -> None:
+        """Raise ``ToolError`` unless the target alone publishes each ``W/force``."""
+        for topic, found in self.force_publishers(wheels).items():
+            if found != [self.target]:
+                names = ['a node the graph does not name yet' if UNKNOWN_NODE in name
+                         else name for name in found]
+                raise ToolError(f'{topic} is published by {", ".join(names) or "no node"}, '
+                                f'not by {self.target} alone: its outputs could not be told '
+                                'apart')
 
     def services_ready(self) -> bool:
         """Say whether the node's parameter services answer."""
@@ -380,8 +428,11 @@ class Replay:
                 message.header.stamp.nanosec
             waiting = self.pending.get((wheel, stamp))
             if waiting:
-                log_time = waiting.pop(0).log_time
+                slip = waiting.pop(0)
+                log_time = slip.log_time
                 self.stats.answered += 1
+                if message.wrench.force.z != slip.load:
+                    self.stats.other_load += 1
                 if not waiting:
                     del self.pending[(wheel, stamp)]
             else:
@@ -429,6 +480,41 @@ class Replay:
             self.collect()
 
 
+def _namesake_text(player: Player) -> str:
+    return (f'a node named {player.target} is already running; use --attach or '
+            '--node-name')
+
+
+def refuse_namesake(player: Player, wait_s: float) -> None:
+    """
+    Raise ``ToolError`` if a node of the player's target name runs (looked for ``wait_s``).
+
+    Before the replay starts its own node: afterwards the two could not be told apart, and
+    the old one would answer the slips and the parameter calls too.
+    """
+    deadline = time.monotonic() + wait_s
+    while time.monotonic() < deadline:
+        if player.namesakes() or player.services_ready():
+            raise ToolError(_namesake_text(player))
+        player.spin(0.02)
+
+
+def watch_namesakes(player: Player, settle_s: float, node: NodeProcess) -> None:
+    """
+    Raise ``ToolError`` if the graph shows two nodes of the target's name (ours and another).
+
+    Watched until ``settle_s`` after the player started: whichever is discovered first,
+    the count reaches two once both are.
+    """
+    while True:
+        if player.namesakes() > 1:
+            raise ToolError(_namesake_text(player))
+        if time.monotonic() > player.created + settle_s:
+            return
+        node.check_alive()
+        player.spin(0.02)
+
+
 def _check_arguments(args: argparse.Namespace) -> None:
     """Check the options that argparse cannot, before anything starts."""
     check_output_dir(args.out, args.overwrite, 'metadata.yaml', 'a bag')
@@ -445,16 +531,23 @@ def run(args: argparse.Namespace) -> Stats:
     with BagReader(args.input) as bag:
         if not topics.wheels_in(list(bag.topics), namespace):
             bag.require(topics.expected_topics(namespace, topics.DEFAULT_WHEELS,
-                                               ['slip', 'load']), "the node's input topics")
+                                               ['slip', 'load']), "the node's input topics",
+                        "--namespace; the wheels are the node's parameter wheels")
         context = rclpy.Context()
         rclpy.init(context=context, signal_handler_options=SignalHandlerOptions.NO)
         node = player = None
         try:
-            node = None if args.attach else NodeProcess(args.params_file, args.node_name,
-                                                        namespace)
             player = Player(context, args.node_name, namespace)
+            if not args.attach:
+                refuse_namesake(player, min(NAMESAKE_WAIT_S, args.discovery_timeout))
+                node = NodeProcess(args.params_file, args.node_name, namespace)
             player.wait_for(player.services_ready, args.discovery_timeout,
                             'parameter services', node)
+            if node is not None:
+                watch_namesakes(player, NAMESAKE_SETTLE_S, node)
+            elif player.namesakes() > 1:
+                raise ToolError(f'{player.namesakes()} nodes named {player.target} are '
+                                'running: stop one, or use --node-name')
             settings = player.get(['wheels', 'model', 'speed', 'load_timeout',
                                    'velocity_timeout'], args.timeout)
             wheels = list(settings['wheels'])
@@ -464,6 +557,11 @@ def run(args: argparse.Namespace) -> Stats:
             player.open_topics(wheels, kinds)
             player.wait_for(player.topics_matched, args.discovery_timeout,
                             'input subscriptions and force publishers', node)
+            # Discovery of every other peer takes a moment more than the node's topics.
+            player.wait_for(lambda: player.publishers_known(wheels) and time.monotonic()
+                            > player.created + GRAPH_SETTLE_S, args.discovery_timeout,
+                            'names of the force publishers', node)
+            player.check_force_publishers(wheels)
             return _play(args, player, node, groups, settings, bag, wheels)
         finally:
             # Nested, so that a Ctrl-C in one step of the clean-up still runs the next.
@@ -558,6 +656,8 @@ def _play(args: argparse.Namespace, player: Player, node: Optional[NodeProcess],
         while time.monotonic() < end:
             player.spin(0.02)
         replay.collect()
+        # Again before OUT is kept: a publisher the graph showed only during the replay.
+        player.check_force_publishers(wheels)
     return stats
 
 
@@ -598,10 +698,9 @@ def parse_args(argv: Optional[Sequence[str]]) -> argparse.Namespace:
 def main(argv: Optional[Sequence[str]] = None) -> int:
     """Run the tool; return the process exit code."""
     args = parse_args(argv)
-    # The node answers a slip with the latest load it has received. Fast DDS publishes
-    # asynchronously by default, so a wheel's load and slip of one stamp, on two topics,
-    # could arrive in either order and the slip get the previous load (seen about once in
-    # 8000 slips). Synchronous publishing delivers the load before the slip is written.
+    # Fast DDS publishes asynchronously by default, so a wheel's load and slip of one
+    # stamp, on two topics, could arrive in either order; the node then holds the slip
+    # for its load (PAIR_WAIT_S). Synchronous publishing makes that wait rare.
     os.environ.setdefault('RMW_FASTRTPS_PUBLICATION_MODE', 'SYNCHRONOUS')
     if 'ROS_DOMAIN_ID' not in os.environ:
         warn(TOOL, 'ROS_DOMAIN_ID is not set: using domain 0, shared with other ROS users')
@@ -615,15 +714,18 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     sent = ', '.join(f'{count} {kind}' for kind, count in stats.sent.items() if count)
     print(f'{args.out}: sent {sent}; slips answered {stats.answered} of {stats.expected} '
           f'expected ({stats.sent["slip"] - stats.expected} not answerable: invalid or '
-          f'stale), lost {stats.lost}; {stats.copied} messages of other topics copied')
+          f'stale), lost {stats.lost}; {stats.copied} messages of other topics copied; '
+          f'{stats.other_load} slips met a load of another stamp')
     if stats.unexpected:
         warn(TOOL, f'{stats.unexpected} outputs answered no slip that was sent')
     if args.rate > 0 and stats.behind_s > 0.05:
         warn(TOOL, f'fell behind the recorded timing by up to {stats.behind_s:.2f} s')
+    if stats.other_load:
+        warn(TOOL, f'{stats.other_load} slips were answered with a load other than the one '
+             'of their own stamp (or, without one, the latest before them)')
     if stats.lost:
         warn(TOOL, f'{stats.lost} expected answers never came within {args.timeout:g} s')
-        return EXIT_LOST
-    return 0
+    return EXIT_LOST if stats.lost or stats.other_load else 0
 
 
 if __name__ == '__main__':

@@ -165,7 +165,7 @@ def _check(c: Coefficients, key_set: KeySet) -> List[Problem]:
         problems.append(Problem(c.line_of(key), key, reason))
 
     if c.tyre_side not in ('LEFT', 'RIGHT'):
-        fail('TYRESIDE', f'must be LEFT or RIGHT, got {c.tyre_side!r}')
+        fail('TYRESIDE', f'must be LEFT or RIGHT, got {c.tyre_side[:40]!r}')
     for key in key_set.positive:
         if not c[key] > 0.0 and not math.isnan(c[key]):
             fail(key, f'must be > 0, got {c[key]:g}')

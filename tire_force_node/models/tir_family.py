@@ -47,8 +47,9 @@ def _supported() -> str:
 
 
 def _where(entry: TirEntry) -> str:
-    return f'{entry.key} {entry.value!r} at line {entry.line}' if isinstance(entry.value, str) \
-        else f'{entry.key} {entry.value:g} at line {entry.line}'
+    if isinstance(entry.value, str):
+        return f'{entry.key} {entry.value[:40]!r} at line {entry.line}'
+    return f'{entry.key} {entry.value:g} at line {entry.line}'
 
 
 def _integer(tir: TirFile) -> Optional[int]:

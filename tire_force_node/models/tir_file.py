@@ -26,15 +26,20 @@ per line.
 from __future__ import annotations
 
 from dataclasses import dataclass
+import errno
 import math
+import os
 from pathlib import Path
 import re
+import stat
 from typing import Dict, List, Mapping, NamedTuple, Optional, Sequence, Tuple, Union
 
 _SECTION = re.compile(r'^\[\s*([A-Za-z0-9_]+)\s*\]$')
 _SUB_BLOCK = re.compile(r'^\(\s*([A-Za-z0-9_]+)\s*\)$')
 _KEY = re.compile(r'^[A-Za-z_][A-Za-z0-9_]*$')
 _COMMENT_START = ('$', '!')
+#: Largest file :func:`read_tir` reads, bytes (the shipped and corpus files are < 100 kB).
+MAX_FILE_BYTES = 4 * 1024 * 1024
 _BOM = '\ufeff'
 #: Problems listed in one error; more are counted, not listed.
 MAX_LISTED_PROBLEMS = 25
@@ -70,7 +75,7 @@ class Problem(NamedTuple):
     def text(self, path: str) -> str:
         """Return ``path:line: KEY: reason`` (line and key left out when unknown)."""
         where = f'{path}:{self.line}' if self.line is not None else path
-        what = f' {self.key}:' if self.key else ''
+        what = f' {self.key[:40]}:' if self.key else ''
         return f'{where}:{what} {self.reason}'
 
 
@@ -176,7 +181,7 @@ class TirFile:
         value = _number_or_text(entry.value) if entry.quoted else entry.value
         if not isinstance(value, float):
             raise TirFileError(self.path, entry.line, entry.key,
-                               f'expected a number, got {entry.value!r}')
+                               f'expected a number, got {str(entry.value)[:40]!r}')
         length, force, time = dimension
         factor = (self.unit_factors['LENGTH'] ** length * self.unit_factors['FORCE'] ** force
                   * self.unit_factors['TIME'] ** time)
@@ -215,14 +220,44 @@ def read_tir(path: Union[str, Path], strict: bool = True) -> TirFile:
     :param strict: raise :class:`TirFileError` listing the syntax problems, if any; with
         False they are returned in ``TirFile.problems`` (a model adds its own to them).
     :raises TirFileError: the file cannot be read (always), or syntax problems (strict).
+
+    Only a regular file of at most :data:`MAX_FILE_BYTES` is read, opened without blocking
+    (a FIFO or a device never holds the caller up), and a file whose first line that is not
+    a comment is no ``[SECTION]`` header is refused without quoting any of it.
     """
     name = str(path)
     try:
-        text = Path(path).read_text(encoding='utf-8', errors='replace')
+        data = _read_regular_file(name)
     except OSError as error:
-        raise TirFileError(name, None, None,
-                           f'cannot read tyre property file: {error.strerror}') from None
+        raise TirFileError(name, None, None, f'cannot read tyre property file: '
+                           f'{error.strerror or error}') from None
+    text = data.decode('utf-8', errors='replace')
+    lines = (line.strip().lstrip('\ufeff') for line in text.splitlines())  # a byte-order mark
+    first = next((line for line in lines if line and not line.startswith(_COMMENT_START)), '')
+    if not first.startswith('['):
+        raise TirFileError(name, None, None, 'not a tyre property file: the first line '
+                           'that is not a comment is no [SECTION] header')
     return parse_tir(text, name, strict)
+
+
+def _read_regular_file(name: str) -> bytes:
+    """Return the bytes of regular file ``name``; ``OSError`` for anything else."""
+    descriptor = os.open(name, os.O_RDONLY | os.O_NONBLOCK | os.O_NOCTTY)
+    try:
+        info = os.fstat(descriptor)
+        if not stat.S_ISREG(info.st_mode):
+            raise OSError(errno.EINVAL, 'not a regular file')
+        if info.st_size > MAX_FILE_BYTES:
+            raise OSError(errno.EFBIG, f'{info.st_size} bytes, more than the '
+                          f'{MAX_FILE_BYTES} a tyre property file may have')
+        with os.fdopen(descriptor, 'rb', closefd=False) as stream:
+            data = stream.read(MAX_FILE_BYTES + 1)
+        if len(data) > MAX_FILE_BYTES:  # grew since fstat
+            raise OSError(errno.EFBIG, f'more than the {MAX_FILE_BYTES} bytes a tyre '
+                          'property file may have')
+        return data
+    finally:
+        os.close(descriptor)
 
 
 class _Parser:
@@ -243,8 +278,8 @@ class _Parser:
         if line.startswith('['):
             self.start_section(number, line)
         elif not self.section:
-            self.problems.append(Problem(number, None, f'{line[:40]!r} before the first '
-                                                       f'[SECTION] header'))
+            self.problems.append(Problem(number, None, 'text before the first [SECTION] '
+                                                       'header'))
         elif _SUB_BLOCK.match(_strip_comment(line)):
             name = _SUB_BLOCK.match(_strip_comment(line)).group(1).upper()
             self.table = f'{self.section}({name})'
@@ -341,14 +376,15 @@ def _entry(path: str, number: int, section: str, line: str) -> Optional[TirEntry
     key_text, _, rest = line.partition('=')
     key = key_text.strip().upper()
     if not _KEY.match(key):
-        raise TirFileError(path, number, key_text.strip() or None,
-                           f'malformed key {key_text.strip()!r}')
+        raise TirFileError(path, number, key_text.strip()[:40] or None,
+                           f'malformed key {key_text.strip()[:40]!r}')
     value_text = rest.strip()
     if value_text[:1] in ("'", '"'):
         quote = value_text[0]
         end = value_text.find(quote, 1)
         if end < 0:
-            raise TirFileError(path, number, key, f'unterminated quoted string {value_text!r}')
+            raise TirFileError(path, number, key,
+                               f'unterminated quoted string {value_text[:40]!r}')
         trailing = value_text[end + 1:].strip()
         if trailing and not trailing.startswith(_COMMENT_START):
             raise TirFileError(path, number, key,
@@ -388,7 +424,7 @@ def _unit_factors(units: Mapping[str, TirEntry]) -> Tuple[Dict[str, float], List
         name = str(entry.value).strip().lower()
         if name not in UNIT_FACTORS[key]:
             problems.append(Problem(entry.line, key,
-                                    f'unsupported unit {entry.value!r}; supported: '
+                                    f'unsupported unit {str(entry.value)[:40]!r}; supported: '
                                     f'{", ".join(sorted(UNIT_FACTORS[key]))}'))
             continue
         factors[key] = UNIT_FACTORS[key][name]

@@ -23,6 +23,8 @@ from tire_force_node.models.tir_equations import evaluate, Outputs, Settings
 
 #: Folder of the ``.tir`` files shipped with the package.
 DATA_DIR = Path(__file__).resolve().parents[1] / 'data'
+#: Longest ``tir_file`` value, characters (PATH_MAX of Linux).
+MAX_PATH_CHARS = 4096
 
 
 class FullResult(NamedTuple):
@@ -44,9 +46,16 @@ def resolve_tir_path(name: str) -> Path:
     :data:`DATA_DIR`; anything else is a path, absolute or relative to the current folder
     (write ``./name.tir`` for a local file named like a shipped one).
     """
-    path = Path(name).expanduser()
-    if path.name == name and (DATA_DIR / name).is_file():
-        return DATA_DIR / name
+    if len(name) > MAX_PATH_CHARS or '\0' in name:
+        raise ValueError(f'tir_file: a path of at most {MAX_PATH_CHARS} characters without '
+                         f'NUL is needed, got {len(name)} characters')
+    try:
+        path = Path(name).expanduser()
+        if path.name == name and (DATA_DIR / name).is_file():
+            return DATA_DIR / name
+    except (OSError, RuntimeError) as error:  # an unknown ~user, a name too long, ...
+        why = error.strerror if isinstance(error, OSError) and error.strerror else error
+        raise ValueError(f'tir_file: cannot use {name[:40]!r}: {str(why)[:80]}') from None
     return path
 
 
