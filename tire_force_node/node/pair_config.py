@@ -13,17 +13,16 @@ both under ``/**``. ``tire_force_estimate --params-file`` reads the same file. R
 
 from __future__ import annotations
 
-import argparse
 from typing import Any, List, Optional, Sequence, Tuple
 
 from rcl_interfaces.msg import ParameterDescriptor
-from tire_force_node.common.atomic_write import write_text
 from tire_force_node.estimation.parameters import default_value, DEFAULT_WHEELS, specs_for
 from tire_force_node.estimation.params_file import NODE_NAME as ESTIMATOR
 from tire_force_node.node.config_file import markdown_table, section, USE_SIM_TIME
 from tire_force_node.node.estimator_parameters import descriptor
 from tire_force_node.node.force_node import NODE_NAME as FORCE_NODE
 from tire_force_node.node.parameters import ParameterTable
+from tire_force_node.node.write_reference import write_files
 
 REGENERATE = ('python -m tire_force_node.node.pair_config config/vehicle_pair.yaml '
               '--markdown docs/estimator_parameters.md')
@@ -71,17 +70,7 @@ def render_markdown(wheels: Sequence[str] = DEFAULT_WHEELS) -> str:
 
 def main(argv: Optional[Sequence[str]] = None) -> int:
     """Write the pair's params YAML (and the Markdown table) to the paths given."""
-    parser = argparse.ArgumentParser(description=__doc__.strip().splitlines()[0])
-    parser.add_argument('output', help='path of the YAML file to write')
-    parser.add_argument('--markdown', metavar='PATH',
-                        help='also write the Markdown parameter reference to PATH')
-    args = parser.parse_args(argv)
-    write_text(args.output, render())
-    print(f'wrote {args.output}')
-    if args.markdown:
-        write_text(args.markdown, render_markdown())
-        print(f'wrote {args.markdown}')
-    return 0
+    return write_files(argv, __doc__.strip().splitlines()[0], render, render_markdown)
 
 
 if __name__ == '__main__':

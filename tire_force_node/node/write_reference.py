@@ -11,25 +11,31 @@ A separate module from :mod:`tire_force_node.node.config_file`, which the node i
 from __future__ import annotations
 
 import argparse
-from typing import Optional, Sequence
+from typing import Callable, Optional, Sequence
 
 from tire_force_node.common.atomic_write import write_text
 from tire_force_node.node.config_file import render, render_markdown
 
 
-def main(argv: Optional[Sequence[str]] = None) -> int:
-    """Write the parameter file (and the Markdown table) to the paths given."""
-    parser = argparse.ArgumentParser(description=__doc__.strip().splitlines()[0])
+def write_files(argv: Optional[Sequence[str]], description: str, yaml_text: Callable[[], str],
+                markdown_text: Callable[[], str]) -> int:
+    """Write ``yaml_text()`` to the path of the command line (``markdown_text()`` too)."""
+    parser = argparse.ArgumentParser(description=description)
     parser.add_argument('output', help='path of the YAML file to write')
     parser.add_argument('--markdown', metavar='PATH',
                         help='also write the Markdown parameter reference to PATH')
     args = parser.parse_args(argv)
-    write_text(args.output, render())
+    write_text(args.output, yaml_text())
     print(f'wrote {args.output}')
     if args.markdown:
-        write_text(args.markdown, render_markdown())
+        write_text(args.markdown, markdown_text())
         print(f'wrote {args.markdown}')
     return 0
+
+
+def main(argv: Optional[Sequence[str]] = None) -> int:
+    """Write the force node's parameter file (and the Markdown table) to the paths given."""
+    return write_files(argv, __doc__.strip().splitlines()[0], render, render_markdown)
 
 
 if __name__ == '__main__':
