@@ -306,7 +306,7 @@ def time_series_figure(result: BagResult, envelopes: Sequence[WheelEnvelope],
                 if (name, force) not in wheel.series:
                     continue
                 x, y = stroke(wheel.centres, *wheel.series[name, force])
-                ax.plot(x, y, '-', **styles.get(name, {'linewidth': 1.0, 'label': name}))
+                ax.plot(x, y, **styles.get(name, {'linewidth': 1.0, 'label': name}))
             for record in records:
                 ax.axvline((record.from_stamp_ns - start) / NS_PER_S, color='red',
                            linestyle='--', linewidth=1.0)
