@@ -237,7 +237,7 @@ def clean_shm():
 
 
 @contextlib.contextmanager
-def node_and_probe(namespace):
+def node_and_probe(namespace='', **probe_options):
     """Yield (a TireForceNode in ``namespace``, a connected Probe) in a context of their own."""
     from tire_force_node.node import TireForceNode  # the node only for the tests using it
     with ros_context() as context:
@@ -245,7 +245,7 @@ def node_and_probe(namespace):
         node = TireForceNode(context=context, namespace=namespace)
         executor.add_node(node)
         probe = Probe(executor, context=context, namespace=namespace,
-                      target=f'{namespace}/tire_force_node')
+                      target=f'{namespace}/tire_force_node', **probe_options)
         try:
             probe.wait_connected()
             yield node, probe

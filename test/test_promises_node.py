@@ -13,15 +13,13 @@ import math
 import time
 
 from diagnostic_msgs.msg import DiagnosticStatus
-from node_test_utils import (load_msg, NS, Probe, ros_context, slip_msg, spin_for, spin_until,
+from node_test_utils import (load_msg, node_and_probe, NS, slip_msg, spin_for, spin_until,
                              velocity_msg, WHEELS, wrench_tuple)
 import numpy as np
 import pytest
-from rclpy.executors import SingleThreadedExecutor
 from rclpy.serialization import serialize_message
 from tire_force_node.messages import conversion
 from tire_force_node.models import make_model, MAX_SLIP_ANGLE, MODEL_NAMES
-from tire_force_node.node import TireForceNode
 from tire_force_node.node.diagnostics import (PROBLEM_COUNTERS, Throttle, wheel_level,
                                               wheel_status, WheelCounters)
 from tire_force_node.node.parameters import ParameterTable
@@ -51,19 +49,8 @@ def check(msg, forces, fz, stamp, frame):
 
 @pytest.fixture(scope='module')
 def system():
-    with ros_context() as context:
-        executor = SingleThreadedExecutor(context=context)
-        node = TireForceNode(context=context)
-        executor.add_node(node)
-        probe = Probe(executor, context=context, extra_outputs=MODEL_NAMES)
-        try:
-            probe.wait_connected()
-            yield node, probe
-        finally:
-            probe.destroy()
-            executor.remove_node(node)
-            node.destroy_node()
-            executor.shutdown()
+    with node_and_probe(extra_outputs=MODEL_NAMES) as pair:
+        yield pair
 
 
 @pytest.fixture
