@@ -6,7 +6,7 @@ import warnings
 import numpy as np
 import pytest
 
-from tire_force_node.models import make_model, MAX_SLIP_ANGLE, MODEL_NAMES, TireModel
+from tire_force_node.models import base, make_model, MAX_SLIP_ANGLE, MODEL_NAMES, TireModel
 
 ALL = list(MODEL_NAMES)
 # A .tir tyre (mf61, mf52) has ply steer and conicity, so its Fy is not odd in alpha; its symmetry
@@ -51,6 +51,25 @@ def test_wheel_off_the_ground_gives_zero(name):
                                   np.array([0.0, -10.0, -1e9]))
     for array in res:
         np.testing.assert_array_equal(array, 0.0)
+
+
+@pytest.mark.parametrize('name', ALL)
+def test_long_inputs_are_evaluated_in_chunks_with_each_samples_values(name, monkeypatch):
+    # A 5 x 13 broadcast (loads down, slips across) with chunks of 7 samples: the seams
+    # fall inside rows, and an unloaded row and a clamped slip cross them. Each row
+    # evaluated alone (13 samples, no chunking) must give the same values in place.
+    model = make_model(name)
+    kappa = np.linspace(-1.5, 0.6, 13)[None, :]
+    load = np.array([[2500.0], [0.0], [4000.0], [6200.0], [3100.0]])
+    speed = np.array([[3.0], [10.0], [22.0], [35.0], [0.5]])
+    rows = [model.forces(kappa[0], 0.05, load[i, 0], speed[i, 0], 0.02) for i in range(5)]
+    monkeypatch.setattr(base, 'CHUNK', 7)
+    chunked = model.forces(kappa, 0.05, load, speed, 0.02)
+    for name_, array in zip(('fx', 'fy', 'mz'), chunked):
+        assert array.shape == (5, 13)
+        expected = np.stack([getattr(row, name_) for row in rows])
+        np.testing.assert_allclose(array, expected, rtol=1e-13, atol=1e-9, err_msg=name_)
+    assert np.all(chunked.fx[1] == 0.0) and np.any(chunked.fx[0] != 0.0)
 
 
 @pytest.mark.parametrize('name', ALL)
