@@ -46,18 +46,20 @@ def test_one_process_n_processes_and_parts_give_identical_tables(drive_bags, tmp
         assert code == 0, capsys.readouterr().err
         runs[label] = tables(out)
     assert runs['one'] == runs['two'] == runs['four']
-    # One bag in wheel parts (4 workers: 4 parts) against the bag in one piece.
-    assert [len(parts) for parts in compare.plan_parts(
-        [str(drive_bags[0])], compare.parse_args([str(drive_bags[0]), '--out', 'x',
-                                                  '--workers', '4', '--split-wheels']))
-    ] == [4]
-    single = {}
-    for workers in ('1', '4'):
-        code, out = compare_run(tmp_path / f'single{workers}', drive_bags[:1],
-                                '--workers', workers, '--split-wheels')
+    # One bag in wheel parts (4 workers: 4 parts), in one piece, and in one piece with its
+    # models in 4 threads.
+
+    def plan(*options):
+        args = compare.parse_args([str(drive_bags[0]), '--out', 'x', *options])
+        return [len(parts) for parts in compare.plan_parts([str(drive_bags[0])], args)]
+    assert plan('--workers', '4') == [4]
+    assert plan('--workers', '4', '--whole-bags') == plan('--workers', '1') == [1]
+    single = []
+    for options in (('--workers', '1'), ('--workers', '4'), ('--workers', '4', '--whole-bags')):
+        code, out = compare_run(tmp_path / f'single{len(single)}', drive_bags[:1], *options)
         assert code == 0
-        single[workers] = tables(out)
-    assert single['1'] == single['4']
+        single.append(tables(out))
+    assert single[0] == single[1] == single[2]
     # The fleet section lists every bag and wheel.
     document = runs['one'][0]
     assert {(row['bag'], row['wheel']) for row in document['fleet']} == {

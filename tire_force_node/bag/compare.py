@@ -16,7 +16,7 @@ Needs no ROS installation (no rclpy).
 from __future__ import annotations
 
 import argparse
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from functools import lru_cache
 from pathlib import Path
 import sys
@@ -28,7 +28,7 @@ from tire_force_node.bag.errors import (BagError, fail, interrupted, sigterm_as_
 from tire_force_node.bag.fleet import BagFailure, Part, ResultCache, run_each
 from tire_force_node.bag.options import (add_window_options, finite, fleet_options, namespace,
                                          ToolParser, wheel_list, window_of)
-from tire_force_node.bag.report import time_series_png, write_report
+from tire_force_node.bag.report import write_report
 from tire_force_node.bag.store import atomic_directory, BagReader, check_output_dir
 from tire_force_node.bag.summary import BagResult, merge_parts, merge_results, Summary
 from tire_force_node.common.param_file import model_from_params_file, ParamsFileError
@@ -77,10 +77,11 @@ def parse_args(argv: Optional[Sequence[str]]) -> argparse.Namespace:
                         help='decode every message with the generic deserializer')
     add_window_options(parser)
     fleet_options(parser, 'bags compared at once', 'the workers must see the bag paths')
-    parser.add_argument('--split-wheels', action='store_true',
-                        help='with fewer bags than --workers, compare the wheels of a long '
-                        'bag in separate processes (faster on idle cores, ~1.6x the memory; '
-                        'not with --from/--until)')
+    parser.add_argument('--whole-bags', action='store_true',
+                        help='compare each bag in one process, also when there are fewer '
+                        "bags than --workers (by default a long bag's wheels are then split "
+                        'over processes; whole, its models share the cores as threads: '
+                        'slower, less memory)')
     parser.add_argument('--fresh', action='store_true',
                         help="ignore a previous run's finished bags in OUT.partial/")
     return parser.parse_args(argv)
@@ -155,6 +156,10 @@ class CompareTask:
     velocity_timeout: Optional[float] = None
     fast: bool = True
     window: Optional[comparing.Window] = None
+    #: Threads evaluating a bag's models (the cores a bag has to itself; no result changes).
+    threads: int = 1
+    #: Draw a whole bag's time series in its work (else with the report's other figures).
+    draw: bool = True
 
     def __call__(self, path: str, wheels: Optional[Tuple[str, ...]] = None) -> BagResult:
         """Read the bag ``path`` (only ``wheels``: a part of it) and return its tables."""
@@ -165,21 +170,23 @@ class CompareTask:
                                  self.window, require_samples=whole)
         models = {label: built(spec) for label, spec in self.models}
         reference = built(self.reference_model) if self.reference_model else None
-        return comparing.summarize(bag, models, self.reference, reference, draw=whole)
+        return comparing.summarize(bag, models, self.reference, reference,
+                                   draw=whole and self.draw,
+                                   threads=self.threads)
 
 
 def plan_parts(paths: Sequence[str], args: argparse.Namespace) -> List[List[Part]]:
     """
-    Return the work per bag: one part, or with ``--split-wheels`` parts of wheels.
+    Return the work per bag: one part, or parts of its wheels.
 
-    Split when there are fewer bags than --workers, so one long bag (``SPLIT_MESSAGES`` or
-    more) still uses every core of this machine; the parts' tables merge into exactly the
-    bag's own (``summary.merge_parts``). Each part's process holds its own interpreter and
-    part of the bag: more memory in all than one process.
+    Split when there are fewer bags than --workers (unless ``--whole-bags``), so one long
+    bag (``SPLIT_MESSAGES`` or more) still reads and evaluates on every core of this
+    machine; the parts' tables merge into exactly the bag's own (``summary.merge_parts``).
+    Each part's process holds its own interpreter and part of the bag.
     """
     per_bag = args.workers // len(paths)
     # A window is cut from the bag's first sample: the whole bag's, never a part's.
-    if args.scheduler is not None or per_bag < 2 or not args.split_wheels or \
+    if args.scheduler is not None or per_bag < 2 or args.whole_bags or \
             window_of(args) is not None:
         return [[(path, None)] for path in paths]
     plan: List[List[Part]] = []
@@ -201,7 +208,7 @@ def plan_parts(paths: Sequence[str], args: argparse.Namespace) -> List[List[Part
 
 
 def whole_bag(group: Sequence[Any]) -> Any:
-    """Return a bag's result from its parts' (merged, figure drawn) or its first failure."""
+    """Return a bag's result from its parts' (merged, figure left to draw) or a failure."""
     failures = [o for o in group if isinstance(o, BagFailure)]
     if failures or len(group) == 1:
         return failures[0] if failures else group[0]
@@ -209,8 +216,6 @@ def whole_bag(group: Sequence[Any]) -> Any:
     if not result.samples:
         return BagFailure(result.path, str(BagError(
             result.path, f'{comparing.NO_SAMPLES} (see --load-timeout)')))
-    result.figure = time_series_png(result, result.envelopes, result.start)
-    result.envelopes = []
     return result
 
 
@@ -232,11 +237,20 @@ def run(args: argparse.Namespace) -> Tuple[Summary, List[Path]]:
                        args.namespace,
                        tuple(args.wheels) if args.wheels else None, args.speed,
                        args.load_timeout, args.velocity_timeout, not args.no_fast, window)
+    # Keyed before the threads and drawing are set: they change no table, so a run with
+    # other --workers reuses it.
     cache = ResultCache(out.with_name(out.name + '.partial'), task)
     if args.fresh:
         cache.remove()
     paths = [str(path) for path in args.bags]
     plan = plan_parts(paths, args)
+    count = sum(len(parts) for parts in plan)
+    if args.scheduler is None and (args.workers == 1 or count == 1):
+        # The work runs in this process: its figure is drawn beside the report's others.
+        task = replace(task, draw=False)
+    if args.scheduler is None and args.workers > count:
+        # Fewer parts than cores: each part's models share the idle ones.
+        task = replace(task, threads=args.workers // count)
     done = iter(run_each(task, [part for parts in plan for part in parts], args.workers,
                          args.scheduler, cache, _progress if len(paths) > 1 else None))
     outcomes = [whole_bag([next(done) for _ in parts]) for parts in plan]
@@ -253,7 +267,7 @@ def run(args: argparse.Namespace) -> Tuple[Summary, List[Path]]:
     if reference_model is not None:
         curves = {f'{args.reference} (reference)': reference_model, **curves}
     with atomic_directory(out) as staging:
-        written = write_report(summary, curves, staging)
+        written = write_report(summary, curves, staging, args.workers)
     if not failed:
         cache.remove()  # the report holds everything now
     return summary, [out / path.name for path in written]

@@ -13,7 +13,9 @@ against the offline evaluation of the model that was active at each stamp.
 
 from __future__ import annotations
 
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field, replace
+from itertools import repeat
 import json
 import math
 from pathlib import Path
@@ -253,28 +255,69 @@ def _node_outputs_of(bag: BagInputs, wheel: str) -> Optional[Dict[str, np.ndarra
     return columns
 
 
-def _peak_grids(bag: BagInputs, models: Mapping[str, TireModel]) -> Dict[str, PeakGrid]:
-    """Return each model's peak grid over every wheel's samples of ``bag``."""
+def _peak_grids(bag: BagInputs, models: Mapping[str, TireModel],
+                pool: ThreadPoolExecutor) -> Dict[str, PeakGrid]:
+    """Return each model's peak grid over every wheel's samples of ``bag`` (in ``pool``)."""
     every = [s for s in bag.samples.values() if len(s)]
     if not every:
         return {}
     inputs = [np.concatenate([getattr(s, n) for s in every])
               for n in ('normal_load', 'speed', 'camber')]
     grid = sample_grid(*inputs)
-    return {label: PeakGrid(model, grid) for label, model in models.items()}
+    return dict(zip(models, pool.map(lambda model: PeakGrid(model, grid), models.values())))
+
+
+@dataclass
+class ModelTables:
+    """One model's tables over one wheel's samples (see ``summarize``)."""
+
+    sums: Dict[str, ErrorSums]
+    linear: int
+    errors: Dict[str, SparseHistogram]
+    series: Dict[str, np.ndarray]
+
+
+def _model_tables(model: TireModel, grid: Optional[PeakGrid], samples: WheelSamples,
+                  ref: Mapping[str, np.ndarray], has_ref: np.ndarray) -> ModelTables:
+    """Evaluate ``model`` on ``samples``; return its errors against ``ref`` (N, N*m)."""
+    every = bool(np.all(has_ref))
+
+    def picked(values: np.ndarray) -> np.ndarray:
+        return values if every else values[has_ref]
+    forces = model.forces(samples.slip_ratio, samples.slip_angle, samples.normal_load,
+                          samples.speed, samples.camber)
+    inside = linear_region(model, forces, samples.normal_load, samples.speed, samples.camber,
+                           grid)
+    return ModelTables(
+        {name: error_stats(picked(component(forces, name)), picked(ref[name]))
+         for name in COMPONENTS},
+        int(np.count_nonzero(inside[has_ref])),
+        {f: SparseHistogram.of(picked(component(forces, f) - ref[f]), ERROR_BIN)
+         for f in ('fx', 'fy')},
+        {f: component(forces, f) for f in ('fx', 'fy')})
 
 
 def summarize(bag: BagInputs, models: Mapping[str, TireModel], reference: str,
-              reference_model: Optional[TireModel] = None, draw: bool = True) -> BagResult:
+              reference_model: Optional[TireModel] = None, draw: bool = True,
+              threads: int = 1) -> BagResult:
     """
     Evaluate ``models`` ({label: model}) on ``bag`` against ``reference``; return the tables.
 
-    The wheels are done one after the other, so only one wheel's forces are held at once.
-    With ``draw`` the time-series figure is drawn, else its envelopes are returned (for a
-    bag done in parts: ``summary.merge_parts``).
+    The wheels are done one after the other, so only one wheel's forces are held at once;
+    a wheel's models are evaluated in ``threads`` threads (numpy leaves the interpreter
+    lock while it computes), each model's tables by itself, so the result is the same for
+    any number. With ``draw`` the time-series figure is drawn, else its envelopes are
+    returned (for a bag done in parts: ``summary.merge_parts``).
     """
+    with ThreadPoolExecutor(max(threads, 1)) as pool:
+        return _summarize(bag, models, reference, reference_model, draw, pool)
+
+
+def _summarize(bag: BagInputs, models: Mapping[str, TireModel], reference: str,
+               reference_model: Optional[TireModel], draw: bool,
+               pool: ThreadPoolExecutor) -> BagResult:
     labels = list(models)
-    grids = _peak_grids(bag, models)
+    grids = _peak_grids(bag, models, pool)
     sums: Dict[Tuple[str, str, str], ErrorSums] = {}
     linear: Dict[Tuple[str, str], int] = {}
     errors: Dict[Tuple[str, str], List[SparseHistogram]] = {
@@ -286,28 +329,19 @@ def summarize(bag: BagInputs, models: Mapping[str, TireModel], reference: str,
     for wheel in bag.wheels:
         samples = bag.samples[wheel]
         ref, has_ref = _reference_forces(bag, wheel, reference_model, samples)
-        every = bool(np.all(has_ref))
-        chosen = samples if every else samples.select(has_ref)
-
-        def picked(values: np.ndarray, every: bool = every,
-                   has_ref: np.ndarray = has_ref) -> np.ndarray:
-            return values if every else values[has_ref]
+        chosen = samples if np.all(has_ref) else samples.select(has_ref)
         time = (samples.stamp - start) / NS_PER_S
         series: Dict[Tuple[str, str], np.ndarray] = {('reference', f): ref[f]
                                                      for f in ('fx', 'fy')}
-        for label, model in models.items():
-            forces = model.forces(samples.slip_ratio, samples.slip_angle, samples.normal_load,
-                                  samples.speed, samples.camber)
-            inside = linear_region(model, forces, samples.normal_load, samples.speed,
-                                   samples.camber, grids.get(label))
-            linear[wheel, label] = int(np.count_nonzero(inside[has_ref]))
+        tables = pool.map(_model_tables, models.values(), map(grids.get, labels),
+                          repeat(samples), repeat(ref), repeat(has_ref))
+        for label, table in zip(labels, tables):
+            linear[wheel, label] = table.linear
             for name in COMPONENTS:
-                sums[wheel, label, name] = error_stats(picked(component(forces, name)),
-                                                       picked(ref[name]))
+                sums[wheel, label, name] = table.sums[name]
             for f in ('fx', 'fy'):
-                errors[label, f].append(SparseHistogram.of(
-                    picked(component(forces, f) - ref[f]), ERROR_BIN))
-                series[label, f] = component(forces, f)
+                errors[label, f].append(table.errors[f])
+                series[label, f] = table.series[f]
         node = _node_outputs_of(bag, wheel)
         if node is not None and reference != RECORDED:
             series.update({('node', f): node[f] for f in ('fx', 'fy')})

@@ -13,6 +13,7 @@ column, model switches marked; drawn by the bag's own work) and ``error_distribu
 from __future__ import annotations
 
 import csv
+from functools import partial
 import io
 import json
 import math
@@ -26,6 +27,7 @@ from tire_force_node.bag.summary import (BagResult, FORCE_CELL, LoadBins, SLIP_C
                                          WheelEnvelope)
 from tire_force_node.bag.truth import truth_section
 from tire_force_node.common.atomic_write import atomic_path, write_text
+from tire_force_node.common.forked_jobs import run_jobs
 from tire_force_node.common.plotting import plt, save_figure
 from tire_force_node.messages.conversion import NS_PER_S
 from tire_force_node.models import TireModel
@@ -48,17 +50,29 @@ def figure_names(bags: Sequence[str]) -> Dict[str, str]:
             for number, (bag, name) in enumerate(zip(bags, names))}
 
 
-def write_report(summary: Summary, models: Dict[str, TireModel], out: Path) -> List[Path]:
-    """Write every file of the report into the folder ``out``; return their paths."""
+def write_report(summary: Summary, models: Dict[str, TireModel], out: Path,
+                 workers: int = 1) -> List[Path]:
+    """
+    Write every file of the report into the folder ``out``; return their paths.
+
+    The figures still to draw are drawn in up to ``workers`` processes at once.
+    """
     out.mkdir(parents=True, exist_ok=True)
     written = [out / 'report.md', out / 'metrics.csv', out / 'metrics.json',
                out / 'fleet.csv']
-    figures = [plot_force_vs_slip(summary, models, out / 'force_vs_slip.png')]
+    figures = [out / 'force_vs_slip.png']
+    jobs = [partial(plot_force_vs_slip, summary, models, figures[0])]
     for bag, name in figure_names(summary.bags).items():
-        with atomic_path(out / name) as tmp:
-            tmp.write_bytes(summary.figures[bag])
         figures.append(out / name)
-    figures.append(plot_errors(summary, out / 'error_distribution.png'))
+        figure = summary.figures[bag]
+        if isinstance(figure, bytes):
+            with atomic_path(figures[-1]) as tmp:
+                tmp.write_bytes(figure)
+        else:
+            jobs.append(partial(plot_time_series, figure, figures[-1]))
+    figures.append(out / 'error_distribution.png')
+    jobs.append(partial(plot_errors, summary, figures[-1]))
+    run_jobs(jobs, workers)
     write_text(written[0], report_markdown(summary, [f.name for f in figures]))
     write_text(written[1], metrics_csv(summary.rows, CSV_COLUMNS))
     write_text(written[2], metrics_json(summary))
@@ -323,6 +337,13 @@ def time_series_figure(result: BagResult, envelopes: Sequence[WheelEnvelope],
     figure.suptitle(f'{Path(result.path).name}: forces per wheel (reference '
                     f'{result.reference})')
     return figure
+
+
+def plot_time_series(result: BagResult, target: Path) -> Path:
+    """Plot the time series of ``result`` (a bag's, with its envelopes) into ``target``."""
+    with atomic_path(target) as tmp:
+        tmp.write_bytes(time_series_png(result, result.envelopes, result.start))
+    return target
 
 
 def time_series_png(result: BagResult, envelopes: Sequence[WheelEnvelope],

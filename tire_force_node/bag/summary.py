@@ -4,7 +4,7 @@ One bag's comparison as small tables, and the tables of many bags merged into th
 ``BagResult`` is what the per-bag work returns (in this process, a worker process or a Dask
 worker): error sums per wheel, model and component, linear-region counts, the node-output
 checks and notes, and the plots' decimated data (error histograms, the load bins and the
-occupied force-against-slip cells, the time-series figure already drawn). Nothing in it
+occupied force-against-slip cells, the time-series figure drawn or its envelopes). Nothing in it
 grows with the bag's length beyond the plots' fixed resolution.
 
 ``merge_results`` combines the bags' results in the order the bags were given: per wheel
@@ -17,7 +17,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 import math
-from typing import Any, Dict, List, Optional, Sequence, Tuple
+from typing import Any, Dict, List, Optional, Sequence, Tuple, Union
 
 import numpy as np
 from tire_force_node.bag.decimate import SparseHistogram
@@ -142,7 +142,9 @@ class Summary:
     errors: Dict[Tuple[str, str], SparseHistogram]
     loads: LoadBins
     cells: Dict[str, np.ndarray]
-    figures: Dict[str, bytes]
+    #: Each bag's time-series figure: PNG bytes, or its result to draw it from (a bag
+    #: done in parts: drawn with the report's other figures).
+    figures: Dict[str, Union[bytes, BagResult]]
     #: (bag, one-line error) of the bags that failed.
     failed: List[Tuple[str, str]] = field(default_factory=list)
     #: The time window (from, until) s of every bag, None for the whole bags.
@@ -216,5 +218,5 @@ def merge_results(results: Sequence[BagResult], failed: Sequence[Tuple[str, str]
                    [n for r in results for n in r.notes],
                    {r.path: list(r.records) for r in results}, errors,
                    LoadBins.merge([r.loads for r in results]), cells,
-                   {r.path: r.figure for r in results}, list(failed), window,
+                   {r.path: r.figure or r for r in results}, list(failed), window,
                    [row for r in results for row in r.input_errors])
