@@ -3,13 +3,15 @@ Benchmark ``tire_force_compare`` end to end, one bag and a fleet (not a test).
 
 (a) One bag, ``tire_force_make_bag BAG --scenario drive --rate 500 --duration 300
 --measured mf61 --noise 50`` (2,400,000 messages): the whole compare (every model against
-``measured``, report, CSV/JSON, plots; also with ``--split-wheels``), as a user runs it (a
-fresh ``tire_force_compare`` process, timed from its start), against the baseline measured
-in the same run: a plain rosbags loop over the same bag (``Reader.messages()`` +
-``deserialize_cdr`` on every message, also a fresh process). Goal: baseline / compare >= 3.
-Peak memory: the run's process tree (the tool and its worker processes) sampled every
-20 ms, as the sum of RSS (pages shared between forked workers counted in each: an upper
-bound) and of PSS (shared pages split), against the bag's size on disk. Goal: <= 1.5.
+``measured``, report, CSV/JSON, plots; by default, and with ``--whole-bags``), as a user
+runs it (a fresh ``tire_force_compare`` process, timed from its start), against the
+baseline measured in the same run: a plain rosbags loop over the same bag
+(``Reader.messages()`` + ``deserialize_cdr`` on every message, also a fresh process). Goal:
+baseline / compare >= 3. Peak memory, in runs of their own (sampling costs CPU, so the
+timed runs are not sampled): the run's process tree (the tool and its worker processes)
+sampled every 20 ms, as the sum of RSS (pages shared between forked workers counted in
+each: an upper bound) and of PSS (shared pages split), against the bag's size on disk.
+Goal: <= 1.5.
 
 (b) ``--bags`` such bags (seeds 1..N, default 8) on ``--workers 1`` and ``--workers 2``:
 the speed-up (goal >= 1.7 on 2 cores), and the same bags on a Dask cluster started here
@@ -76,15 +78,20 @@ def _tree_memory(process: psutil.Process) -> Tuple[int, int]:
     return rss, pss
 
 
-def timed(command: Sequence[str]) -> Dict[str, float]:
-    """Run ``command``; return its wall time (s) and its tree's peak RSS and PSS (bytes)."""
+def timed(command: Sequence[str], sample: bool = False) -> Dict[str, float]:
+    """
+    Run ``command``; return its wall time (s) and its tree's peak RSS and PSS (bytes).
+
+    The memory is sampled only if ``sample`` (else 0): sampling costs CPU.
+    """
     start = time.perf_counter()
     process = psutil.Popen(list(command), stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
     peak_rss = peak_pss = 0
-    while process.poll() is None:
+    while sample and process.poll() is None:
         rss, pss = _tree_memory(process)
         peak_rss, peak_pss = max(peak_rss, rss), max(peak_pss, pss)
         time.sleep(0.02)
+    process.wait()
     seconds = time.perf_counter() - start
     if process.returncode != 0:
         raise RuntimeError(f'{command[0]} failed: {process.stderr.read().decode()}')
@@ -178,18 +185,20 @@ def main() -> int:
     # (a) one bag
     baseline, tool = alternate([sys.executable, '-c', BASELINE, str(bags[0])],
                                compare_command(bags[:1], out, []), args.repeat)
-    split = [timed(compare_command(bags[:1], out, ['--split-wheels']))
+    whole = [timed(compare_command(bags[:1], out, ['--whole-bags']))
              for _ in range(args.repeat)]
-    base_s, tool_s = median(baseline, 'seconds'), median(tool, 'seconds')
-    print(f'(a) one bag, {sizes[0] / 1e6:.0f} MB on disk:')
+    base_s, tool_s, whole_s = (median(runs, 'seconds') for runs in (baseline, tool, whole))
+    memory = timed(compare_command(bags[:1], out, []), sample=True)
+    whole_memory = timed(compare_command(bags[:1], out, ['--whole-bags']), sample=True)
+    print(f'(a) one bag, {sizes[0] / 1e6:.0f} MB on disk ({args.repeat} runs each, medians):')
     print(f'    rosbags deserialize loop {base_s:.2f} s; tire_force_compare {tool_s:.2f} s '
-          f'(--split-wheels: {median(split, "seconds"):.2f} s)')
-    print(f'    speed: compare / rosbags loop = {base_s / tool_s:.2f}x '
-          f'(--split-wheels: {base_s / median(split, "seconds"):.2f}x; goal >= 3)')
-    print(f'    peak memory / bag size: RSS sum {median(tool, "rss") / sizes[0]:.2f}, '
-          f'PSS sum {median(tool, "pss") / sizes[0]:.2f} (--split-wheels: RSS sum '
-          f'{median(split, "rss") / sizes[0]:.2f}, PSS sum '
-          f'{median(split, "pss") / sizes[0]:.2f}; goal <= 1.5)', flush=True)
+          f'(--whole-bags: {whole_s:.2f} s)')
+    print(f'    speed: rosbags loop / compare = {base_s / tool_s:.2f}x '
+          f'(--whole-bags: {base_s / whole_s:.2f}x; goal >= 3)')
+    print(f'    peak memory / bag size: RSS sum {memory["rss"] / sizes[0]:.2f}, '
+          f'PSS sum {memory["pss"] / sizes[0]:.2f} (--whole-bags: RSS sum '
+          f'{whole_memory["rss"] / sizes[0]:.2f}, PSS sum '
+          f'{whole_memory["pss"] / sizes[0]:.2f}; goal <= 1.5)', flush=True)
     # (b) a fleet
     one, two = alternate(compare_command(bags, out, ['--workers', '1']),
                          compare_command(bags, out, ['--workers', '2']), args.repeat)
