@@ -1,12 +1,15 @@
 """Many bags: one process, N processes, bags in parts; failures, resuming, merged tables."""
 
+from dataclasses import dataclass
 import json
 import math
+import os
+import time
 
 from bag_test_utils import make_drive_bag
 import numpy as np
 import pytest
-from tire_force_node.bag import compare, decimate, metrics
+from tire_force_node.bag import compare, decimate, fleet, metrics
 from tire_force_node.fitting import cli as fit_cli
 
 MODELS = 'dugoff,mf61'
@@ -151,6 +154,53 @@ def test_fit_reads_many_bags_alike_and_names_a_failing_one(drive_bags, tmp_path,
     err = capsys.readouterr().err
     assert code == 1 and f'{tmp_path / "missing"}: no such file' in err
     assert '1 of 2 bags failed' in err and out.exists()
+
+
+@dataclass
+class Done:
+    """A part's result as ``fleet.run_each`` wants one: something with ``seconds``."""
+
+    path: str
+    seconds: float = 0.0
+
+
+class Task:
+    """A part's work: b's process dies as if killed; slow writes its pid and sleeps."""
+
+    def __init__(self, folder):
+        self.folder = folder
+
+    def __call__(self, path, wheels):
+        if path == 'b':
+            os._exit(9)
+        if path == 'slow':
+            (self.folder / 'slow').write_text(str(os.getpid()))
+            time.sleep(60)
+        return Done(path)
+
+
+def test_a_worker_process_that_dies_fails_its_bag_only(tmp_path):
+    seen = []
+    outcomes = fleet.run_each(Task(tmp_path), [(name, None) for name in 'abcde'], workers=2,
+                              progress=lambda done, total, name, what: seen.append(name))
+    assert outcomes[1] == fleet.BagFailure('b', 'b: the worker process died (exit code 9)')
+    assert [o.path for o in outcomes[:1] + outcomes[2:]] == ['a', 'c', 'd', 'e']
+    assert all(isinstance(o, Done) for o in outcomes[:1] + outcomes[2:])
+    assert sorted(seen) == list('abcde')
+
+
+def test_an_interrupted_run_stops_its_worker_processes(tmp_path):
+    def interrupt(done, total, name, what):
+        while not (tmp_path / 'slow').exists():
+            time.sleep(0.01)
+        raise KeyboardInterrupt  # Ctrl-C as the quick part finishes
+    began = time.monotonic()
+    with pytest.raises(KeyboardInterrupt):
+        fleet.run_each(Task(tmp_path), [('slow', None), ('quick', None)], workers=2,
+                       progress=interrupt)
+    assert time.monotonic() - began < 30
+    with pytest.raises(ProcessLookupError):
+        os.kill(int((tmp_path / 'slow').read_text()), 0)  # stopped and reaped
 
 
 def test_error_sums_merge_in_any_order():

@@ -16,15 +16,15 @@ had failures redoes only what is missing. Each entry is written atomically.
 
 from __future__ import annotations
 
-from concurrent.futures import as_completed, ProcessPoolExecutor
-from concurrent.futures.process import BrokenProcessPool
 from dataclasses import dataclass
 import hashlib
 import multiprocessing
+from multiprocessing.connection import wait
 import os
 from pathlib import Path
 import pickle
 import shutil
+import signal
 import time
 from typing import Any, Callable, Dict, List, Optional, Sequence, Tuple
 
@@ -155,24 +155,52 @@ def run_each(task: Task, paths: Sequence[Part], workers: int = 1,
 
 def _in_processes(task: Task, paths: Sequence[Part], todo: Sequence[int],
                   workers: int, finish: Callable[[int, Any], None]) -> None:
-    """Run the parts of ``todo`` in ``workers`` processes of this machine."""
-    # Forked where the system can (the modules are loaded already: no start-up cost).
+    """
+    Run each part of ``todo`` in a process of its own, ``workers`` at a time.
+
+    A process per part, so one that dies (killed for its memory, a crash in a library)
+    fails its own part only; forked where the system can (the modules are loaded already:
+    a few milliseconds each), and a fresh process starts each part with a clean heap.
+    """
     methods = multiprocessing.get_all_start_methods()
     context = multiprocessing.get_context('fork' if 'fork' in methods else 'spawn')
-    with ProcessPoolExecutor(workers, mp_context=context) as pool:
-        futures = {pool.submit(guarded, task, paths[index]): index for index in todo}
-        try:
-            for future in as_completed(futures):
-                index = futures[future]
+    queue = list(todo)
+    running: Dict[Any, Tuple[int, Any]] = {}  # a part's pipe end -> (index, process)
+    try:
+        while queue or running:
+            while queue and len(running) < workers:
+                index = queue.pop(0)
+                receiver, sender = context.Pipe(duplex=False)
+                process = context.Process(target=_one_part, args=(task, paths[index], sender),
+                                          daemon=True)
+                process.start()
+                sender.close()
+                running[receiver] = (index, process)
+            for receiver in wait(list(running)):
+                index, process = running.pop(receiver)
                 try:
-                    outcome = future.result()
-                except BrokenProcessPool as error:
-                    outcome = BagFailure(paths[index][0], f'{paths[index][0]}: the worker '
-                                         f'process died ({error})')
+                    outcome = receiver.recv()
+                except EOFError:  # the process ended without sending its result
+                    process.join()
+                    path = paths[index][0]
+                    outcome = BagFailure(path, f'{path}: the worker process died (exit code '
+                                         f'{process.exitcode})')
+                receiver.close()
+                process.join()
                 finish(index, outcome)
-        except BaseException:
-            pool.shutdown(wait=True, cancel_futures=True)
-            raise
+    finally:
+        for receiver, (_, process) in running.items():  # interrupted: stop the others
+            process.terminate()
+            process.join()
+            receiver.close()
+
+
+def _one_part(task: Task, part: Part, sender: Any) -> None:
+    """Send ``guarded(task, part)`` from a worker process (stopped by its parent only)."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl-C reaches the parent, which stops us
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)
+    sender.send(guarded(task, part))
+    sender.close()
 
 
 def _on_dask(task: Task, paths: Sequence[Part], todo: Sequence[int],

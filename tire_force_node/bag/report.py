@@ -6,8 +6,9 @@ samples, so a long bag's figures cost what a short bag's do. Plots: ``force_vs_s
 (Fx against slip ratio and Fy against slip angle per load band: the cells the reference
 samples cover, and each model's pure-slip curve at the band's mean load and speed),
 ``timeseries_<bag>.png`` (Fx and Fy per wheel over time as min/max envelopes per pixel
-column, model switches marked; drawn by the bag's own work) and ``error_distribution.png``
-(histograms of each model's Fx and Fy errors).
+column, model switches marked; drawn by the bag's own work in a worker process, else here)
+and ``error_distribution.png`` (histograms of each model's Fx and Fy errors). The figures
+drawn here are drawn at once in forked processes (``common.forked_jobs``).
 """
 
 from __future__ import annotations
