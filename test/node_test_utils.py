@@ -11,6 +11,7 @@ import time
 
 from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import TwistStamped, Vector3Stamped, WrenchStamped
+import pytest
 from rcl_interfaces.msg import Parameter as ParameterMsg
 from rcl_interfaces.srv import GetParameters, SetParameters, SetParametersAtomically
 import rclpy
@@ -188,6 +189,20 @@ def wrench_tuple(msg):
     return f.x, f.y, f.z, t.z, t.x, t.y
 
 
+def expected_forces(model, kappa, alpha, fz, speed=15.0, camber=0.0):
+    """Return (Fx, Fy, Mz) of the library for one sample (N, N, N*m)."""
+    return tuple(float(v) for v in model.forces(kappa, alpha, fz, speed, camber))
+
+
+def assert_output(msg, forces, fz, stamp, frame):
+    """Assert one output: (Fx, Fy, Mz) of the library, the Fz used, stamp (ns) and frame."""
+    fx, fy, out_fz, mz, tx, ty = wrench_tuple(msg)
+    assert (fx, fy, mz) == pytest.approx(forces, rel=1e-12, abs=1e-9)
+    assert (out_fz, tx, ty) == (fz, 0.0, 0.0)
+    assert msg.header.stamp.sec * NS + msg.header.stamp.nanosec == stamp
+    assert msg.header.frame_id == frame
+
+
 def all_finite(msg):
     """Return whether every number in a force output is finite."""
     return all(math.isfinite(v) for v in wrench_tuple(msg))
@@ -234,6 +249,16 @@ def clean_shm():
     fastdds = Path(sys.executable).with_name('fastdds')
     if fastdds.exists():
         subprocess.run([str(fastdds), 'shm', 'clean'], capture_output=True, timeout=60)
+
+
+def restore_defaults(node, probe):
+    """Set every runtime parameter of ``node`` back to its default, in one atomic call."""
+    from tire_force_node.node.parameters import ParameterTable  # as in node_and_probe
+    defaults = {name: value for name, value in ParameterTable(WHEELS).defaults().items()
+                if not node.describe_parameter(name).read_only}
+    assert probe.set_atomically(**{n.replace('.', '__'): v
+                                   for n, v in defaults.items()}).successful
+    spin_for(probe.executor, 0.05)
 
 
 @contextlib.contextmanager

@@ -13,8 +13,9 @@ import time
 
 from diagnostic_msgs.msg import DiagnosticStatus
 from geometry_msgs.msg import WrenchStamped
-from node_test_utils import (all_finite, load_msg, NS, Probe, ros_context, slip_msg, spin_for,
-                             spin_until, velocity_msg, WHEELS, wrench_tuple)
+from node_test_utils import (all_finite, assert_output, expected_forces, load_msg,
+                             node_and_probe, NS, Probe, restore_defaults, ros_context, slip_msg,
+                             spin_for, spin_until, velocity_msg, WHEELS, wrench_tuple)
 import numpy as np
 import pytest
 import rclpy
@@ -29,7 +30,6 @@ from tire_force_node.models import make_model, MAX_SLIP_ANGLE, MODEL_CLASSES, MO
 from tire_force_node.models.base import Parameter as Spec, TireModel
 from tire_force_node.node import batch
 from tire_force_node.node import TireForceNode
-from tire_force_node.node.parameters import ParameterTable
 
 pytestmark = pytest.mark.ros
 
@@ -41,19 +41,6 @@ def next_stamp():
     return next(_STAMPS)
 
 
-def expected(model, kappa, alpha, fz, speed=15.0, camber=0.0):
-    """Return (Fx, Fy, Mz) of the library for one sample."""
-    return tuple(float(v) for v in model.forces(kappa, alpha, fz, speed, camber))
-
-
-def assert_output(msg, forces, fz, stamp, frame):
-    fx, fy, out_fz, mz, tx, ty = wrench_tuple(msg)
-    assert (fx, fy, mz) == pytest.approx(forces, rel=1e-12, abs=1e-9)
-    assert (out_fz, tx, ty) == (fz, 0.0, 0.0)
-    assert msg.header.stamp.sec * NS + msg.header.stamp.nanosec == stamp
-    assert msg.header.frame_id == frame
-
-
 @pytest.fixture(scope='module')
 def context():
     with ros_context() as ctx:
@@ -61,19 +48,9 @@ def context():
 
 
 @pytest.fixture(scope='module')
-def system(context):
-    executor = SingleThreadedExecutor(context=context)
-    node = TireForceNode(context=context)
-    executor.add_node(node)
-    probe = Probe(executor, context=context, extra_outputs=MODEL_NAMES)
-    try:
-        probe.wait_connected()
-        yield node, probe
-    finally:
-        probe.destroy()
-        executor.remove_node(node)
-        node.destroy_node()
-        executor.shutdown()
+def system():
+    with node_and_probe(extra_outputs=MODEL_NAMES) as pair:
+        yield pair
 
 
 @pytest.fixture
@@ -82,11 +59,7 @@ def running(system):
     node, probe = system
     probe.clear()
     yield node, probe
-    defaults = {name: value for name, value in ParameterTable(WHEELS).defaults().items()
-                if not node.describe_parameter(name).read_only}
-    assert probe.set_atomically(**{n.replace('.', '__'): v
-                                   for n, v in defaults.items()}).successful
-    spin_for(probe.executor, 0.05)
+    restore_defaults(node, probe)
 
 
 def send_and_wait(probe, wheel, kappa, alpha, fz, camber=0.0, topic=None):
@@ -109,7 +82,7 @@ def test_outputs_match_the_library_for_each_model_and_wheel(running):
             # A different sample per wheel, braking and cornering with some camber.
             kappa, alpha, fz = -0.02 * (i + 1), 0.015 * (i + 1) * (-1) ** i, 3000.0 + 700.0 * i
             stamp, msg = send_and_wait(probe, wheel, kappa, alpha, fz, camber=0.01)
-            assert_output(msg, expected(model, kappa, alpha, fz, camber=0.01), fz, stamp,
+            assert_output(msg, expected_forces(model, kappa, alpha, fz, camber=0.01), fz, stamp,
                           wheel)
             assert abs(msg.wrench.force.x) > 1.0 and abs(msg.wrench.force.y) > 1.0
 
@@ -138,7 +111,7 @@ def test_batch_size_sets_the_slips_of_one_model_call(running, monkeypatch, size,
     time.sleep(0.05)  # all eight delivered before the node spins: one cycle, queued at once
     for wheel, (kappa, alpha, fz) in samples.items():
         (msg,) = probe.wait_outputs(f'{wheel}/force', 1)
-        assert_output(msg, expected(model, kappa, alpha, fz), fz, stamp, wheel)
+        assert_output(msg, expected_forces(model, kappa, alpha, fz), fz, stamp, wheel)
     assert sizes == batches
 
 
@@ -153,12 +126,12 @@ def test_a_burst_of_every_wheel_gets_one_output_each(running):
         probe.send(wheel, stamp, kappa, alpha, fz)
     for wheel, (kappa, alpha, fz) in samples.items():
         (msg,) = probe.wait_outputs(f'{wheel}/force', 1)
-        assert_output(msg, expected(model, kappa, alpha, fz), fz, stamp, wheel)
+        assert_output(msg, expected_forces(model, kappa, alpha, fz), fz, stamp, wheel)
     probe.send('rear_left', stamp + 1, -0.1, 0.0, 4000.0)
     probe.send('rear_left', stamp + 2, 0.1, 0.0, 4000.0)
     first, second = probe.wait_outputs('rear_left/force', 3)[1:]
-    assert_output(first, expected(model, -0.1, 0.0, 4000.0), 4000.0, stamp + 1, 'rear_left')
-    assert_output(second, expected(model, 0.1, 0.0, 4000.0), 4000.0, stamp + 2, 'rear_left')
+    assert_output(first, expected_forces(model, -0.1, 0.0, 4000.0), 4000.0, stamp + 1, 'rear_left')
+    assert_output(second, expected_forces(model, 0.1, 0.0, 4000.0), 4000.0, stamp + 2, 'rear_left')
     spin_for(probe.executor, 0.2)
     assert all(len(probe.forces[f'{w}/force']) == (3 if w == 'rear_left' else 1)
                for w in WHEELS)
@@ -189,7 +162,7 @@ def test_velocity_topic_replaces_the_speed_parameter_while_fresh(running):
 
     def fx(msg, speed):
         # Dugoff's friction falls with sliding speed, so the speed shows in the force.
-        expected_fx = expected(dugoff, -0.2, 0.05, 4000.0, speed=speed)[0]
+        expected_fx = expected_forces(dugoff, -0.2, 0.05, 4000.0, speed=speed)[0]
         return wrench_tuple(msg)[0] == pytest.approx(expected_fx, rel=1e-12)
     start = next_stamp()
     assert fx(send_at(probe, 'rear_left', start, -0.2, 0.05, 4000.0), 10.0)
@@ -238,7 +211,7 @@ def test_publish_all_models_side_by_side(running):
     stamp, active = send_and_wait(probe, 'front_right', -0.08, -0.04, 5000.0)
     for name, topic in zip(MODEL_NAMES, topics):
         (msg,) = probe.wait_outputs(topic, 1)
-        assert_output(msg, expected(make_model(name), -0.08, -0.04, 5000.0), 5000.0, stamp,
+        assert_output(msg, expected_forces(make_model(name), -0.08, -0.04, 5000.0), 5000.0, stamp,
                       'front_right')
     assert wrench_tuple(active) == wrench_tuple(
         probe.forces['front_right/force/modified_dugoff'][0])
@@ -256,7 +229,7 @@ def test_unknown_model_is_rejected_with_the_valid_names(running):
     assert all(name in result.reason for name in MODEL_NAMES)
     assert probe.get('model') == ['dugoff']
     stamp, msg = send_and_wait(probe, 'rear_left', -0.1, 0.03, 4500.0)
-    assert_output(msg, expected(make_model('dugoff'), -0.1, 0.03, 4500.0), 4500.0, stamp,
+    assert_output(msg, expected_forces(make_model('dugoff'), -0.1, 0.03, 4500.0), 4500.0, stamp,
                   'rear_left')
 
 
@@ -264,7 +237,7 @@ def test_model_parameters_set_and_rejected_singly(running):
     _, probe = running
     assert all(r.successful for r in probe.set_parameters(model='dugoff', dugoff__mu0=0.5))
     stamp, msg = send_and_wait(probe, 'front_left', -0.1, 0.02, 4000.0)
-    assert_output(msg, expected(make_model('dugoff', mu0=0.5), -0.1, 0.02, 4000.0), 4000.0,
+    assert_output(msg, expected_forces(make_model('dugoff', mu0=0.5), -0.1, 0.02, 4000.0), 4000.0,
                   stamp, 'front_left')
     # Above the descriptor's FloatingPointRange: rclpy's own check names it.
     (result,) = probe.set_parameters(dugoff__mu0=5.0)
@@ -283,7 +256,7 @@ def test_model_parameters_set_and_rejected_singly(running):
         assert result.reason.startswith('mf61') and 'no_such_tyre.tir' in result.reason
         assert probe.get('mf61.tir_file') == [make_model('mf61').parameters['tir_file']]
     stamp, msg = send_and_wait(probe, 'front_left', -0.1, 0.02, 4000.0)
-    assert_output(msg, expected(make_model('dugoff', mu0=0.5), -0.1, 0.02, 4000.0), 4000.0,
+    assert_output(msg, expected_forces(make_model('dugoff', mu0=0.5), -0.1, 0.02, 4000.0), 4000.0,
                   stamp, 'front_left')
     # SetParameters applies its values one by one: the good one stays, the bad one not.
     results = probe.set_parameters(dugoff__mu0=0.6, dugoff__friction_reduction=-1.0)
@@ -300,7 +273,7 @@ def test_atomic_sets_apply_all_or_nothing(running):
     assert probe.get('model', 'modified_dugoff.mu0',
                      'modified_dugoff.cornering_stiffness') == ['magic_formula', 0.83, 26000.0]
     stamp, msg = send_and_wait(probe, 'front_left', -0.1, 0.02, 4000.0)
-    assert_output(msg, expected(make_model('magic_formula'), -0.1, 0.02, 4000.0), 4000.0,
+    assert_output(msg, expected_forces(make_model('magic_formula'), -0.1, 0.02, 4000.0), 4000.0,
                   stamp, 'front_left')
     # rclpy applies use_sim_time in its own callback before the node's: undone on rejection.
     node, _ = running
@@ -312,7 +285,7 @@ def test_atomic_sets_apply_all_or_nothing(running):
     assert result.successful
     stamp, msg = send_and_wait(probe, 'front_left', -0.1, 0.02, 4000.0)
     model = make_model('modified_dugoff', mu0=0.7, cornering_stiffness=30000.0)
-    assert_output(msg, expected(model, -0.1, 0.02, 4000.0), 4000.0, stamp, 'front_left')
+    assert_output(msg, expected_forces(model, -0.1, 0.02, 4000.0), 4000.0, stamp, 'front_left')
 
 
 def test_no_message_sees_a_half_updated_model(running):
@@ -324,9 +297,9 @@ def test_no_message_sees_a_half_updated_model(running):
     models = [make_model('dugoff', **{k.split('__')[1]: v for k, v in c.items()})
               for c in configs]
     sample = (-0.05, 0.08, 4000.0)
-    whole = [expected(m, *sample)[:2] for m in models]
-    mixed = [expected(make_model('dugoff', mu0=0.5, cornering_stiffness=40000.0), *sample),
-             expected(make_model('dugoff', mu0=0.9, cornering_stiffness=20000.0), *sample)]
+    whole = [expected_forces(m, *sample)[:2] for m in models]
+    mixed = [expected_forces(make_model('dugoff', mu0=0.5, cornering_stiffness=40000.0), *sample),
+             expected_forces(make_model('dugoff', mu0=0.9, cornering_stiffness=20000.0), *sample)]
     assert all(m[:2] != w for m in mixed for w in whole)  # a mix would be visible
     assert probe.set_atomically(**configs[1]).successful
     futures, sent = [], 0
@@ -417,7 +390,7 @@ def test_bad_inputs_are_counted_never_crash_never_nan(running):
     count = len(probe.forces[topic])
     probe.slip[wheel].publish(slip_msg(stamp + 1, -0.05, 0.01))
     (msg,) = probe.wait_outputs(topic, count + 1)[count:]
-    assert_output(msg, expected(model, -0.05, 0.01, 4000.0), 4000.0, stamp + 1, wheel)
+    assert_output(msg, expected_forces(model, -0.05, 0.01, 4000.0), 4000.0, stamp + 1, wheel)
     # Airborne: a negative load gives zero force and Fz = 0.
     _, msg = send_and_wait(probe, wheel, -0.05, 0.01, -300.0)
     assert wrench_tuple(msg) == (0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
@@ -426,7 +399,7 @@ def test_bad_inputs_are_counted_never_crash_never_nan(running):
                                   (0.0, 2.0, (0.0, MAX_SLIP_ANGLE)),
                                   (0.0, -math.pi / 2, (0.0, -MAX_SLIP_ANGLE))):
         stamp, msg = send_and_wait(probe, wheel, kappa, alpha, 4000.0)
-        assert_output(msg, expected(model, *clamped, 4000.0), 4000.0, stamp, wheel)
+        assert_output(msg, expected_forces(model, *clamped, 4000.0), 4000.0, stamp, wheel)
     after = node.counters(wheel)
     assert (after.rejected_slip - before.rejected_slip, after.rejected_load
             - before.rejected_load, after.rejected_velocity - before.rejected_velocity) == (
@@ -571,8 +544,8 @@ def test_use_sim_time(context):
                           == before.stale + 1, 5.0)
         # Stamped messages are answered while simulated time stands still.
         stamp, msg = send_and_wait(probe, 'front_left', -0.05, 0.01, 4000.0)
-        assert_output(msg, expected(make_model('magic_formula'), -0.05, 0.01, 4000.0), 4000.0,
-                      stamp, 'front_left')
+        assert_output(msg, expected_forces(make_model('magic_formula'), -0.05, 0.01, 4000.0),
+                      4000.0, stamp, 'front_left')
     finally:
         probe.destroy()
         executor.remove_node(node)

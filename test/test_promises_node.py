@@ -13,8 +13,9 @@ import math
 import time
 
 from diagnostic_msgs.msg import DiagnosticStatus
-from node_test_utils import (load_msg, node_and_probe, NS, slip_msg, spin_for, spin_until,
-                             velocity_msg, WHEELS, wrench_tuple)
+from node_test_utils import (assert_output, expected_forces, load_msg, node_and_probe, NS,
+                             restore_defaults, slip_msg, spin_for, spin_until, velocity_msg,
+                             wrench_tuple)
 import numpy as np
 import pytest
 from rclpy.serialization import serialize_message
@@ -22,7 +23,6 @@ from tire_force_node.messages import conversion
 from tire_force_node.models import make_model, MAX_SLIP_ANGLE, MODEL_NAMES
 from tire_force_node.node.diagnostics import (PROBLEM_COUNTERS, Throttle, wheel_level,
                                               wheel_status, WheelCounters)
-from tire_force_node.node.parameters import ParameterTable
 
 pytestmark = pytest.mark.ros
 
@@ -32,19 +32,6 @@ _STAMPS = itertools.count(5000 * NS, 10 * NS)
 
 def next_stamp():
     return next(_STAMPS)
-
-
-def forces_of(model, kappa, alpha, fz, speed=15.0):
-    return tuple(float(v) for v in model.forces(kappa, alpha, fz, speed))
-
-
-def check(msg, forces, fz, stamp, frame):
-    """Assert one output: (Fx, Fy, Mz) of the library, Fz used, stamp and frame."""
-    fx, fy, out_fz, mz, tx, ty = wrench_tuple(msg)
-    assert (fx, fy, mz) == pytest.approx(forces, rel=1e-12, abs=1e-9)
-    assert (out_fz, tx, ty) == (fz, 0.0, 0.0)
-    assert msg.header.stamp.sec * NS + msg.header.stamp.nanosec == stamp
-    assert msg.header.frame_id == frame
 
 
 @pytest.fixture(scope='module')
@@ -59,11 +46,7 @@ def running(system):
     node, probe = system
     probe.clear()
     yield node, probe
-    defaults = {name: value for name, value in ParameterTable(WHEELS).defaults().items()
-                if not node.describe_parameter(name).read_only}
-    assert probe.set_atomically(**{n.replace('.', '__'): v
-                                   for n, v in defaults.items()}).successful
-    spin_for(probe.executor, 0.05)
+    restore_defaults(node, probe)
 
 
 def send_batch(probe, samples, stamp):
@@ -109,11 +92,12 @@ def test_a_batch_of_two_wheels_goes_out_on_each_wheels_own_topics(running):
     send_batch(probe, samples, stamp)
     for wheel, (kappa, alpha, fz) in samples.items():
         (active,) = probe.wait_outputs(f'{wheel}/force', 1)
-        check(active, forces_of(make_model('dugoff'), kappa, alpha, fz), fz, stamp,
-              frames[wheel])
+        assert_output(active, expected_forces(make_model('dugoff'), kappa, alpha, fz), fz,
+                      stamp, frames[wheel])
         for name in MODEL_NAMES:
             (msg,) = probe.wait_outputs(f'{wheel}/force/{name}', 1)
-            check(msg, forces_of(make_model(name), kappa, alpha, fz), fz, stamp, frames[wheel])
+            assert_output(msg, expected_forces(make_model(name), kappa, alpha, fz), fz, stamp,
+                          frames[wheel])
     spin_for(probe.executor, 0.2)  # and nothing more on any topic
     assert {t: len(m) for t, m in probe.forces.items() if m} == {
         **{f'{w}/force': 1 for w in samples}, **dict.fromkeys(topics, 1)}
@@ -143,8 +127,8 @@ def test_a_failing_model_costs_only_its_sample_and_counts_as_model_error(
     stamp = next_stamp()
     send_batch(probe, samples, stamp)
     (good,) = probe.wait_outputs('front_right/force', 1)
-    check(good, forces_of(make_model('dugoff'), -0.2, 0.01, 4200.0), 4200.0, stamp,
-          'front_right')
+    assert_output(good, expected_forces(make_model('dugoff'), -0.2, 0.01, 4200.0), 4200.0,
+                  stamp, 'front_right')
     spin_for(probe.executor, 0.2)
     assert probe.forces['front_left/force'] == []
     failed, fine = node.counters('front_left'), node.counters('front_right')
@@ -225,12 +209,13 @@ def test_every_counter_counts_each_event_once(running):
     # The outputs themselves: the clamped one at kappa = -1, the airborne one zero.
     model = make_model('dugoff')
     outputs = probe.forces[topic]
-    check(outputs[0], forces_of(model, -0.1, 0.02, 4000.0, 20.0), 4000.0, start, wheel)
+    assert_output(outputs[0], expected_forces(model, -0.1, 0.02, 4000.0, 20.0), 4000.0, start,
+                  wheel)
     assert wrench_tuple(outputs[1]) == (0.0,) * 6
-    check(outputs[2], forces_of(model, -1.0, 0.02, 4000.0, 20.0), 4000.0, start + 400 * ms,
-          wheel)
-    check(outputs[3], forces_of(model, -0.1, 0.02, 4000.0, 15.0), 4000.0, start + 1000 * ms,
-          wheel)
+    assert_output(outputs[2], expected_forces(model, -1.0, 0.02, 4000.0, 20.0), 4000.0,
+                  start + 400 * ms, wheel)
+    assert_output(outputs[3], expected_forces(model, -0.1, 0.02, 4000.0, 15.0), 4000.0,
+                  start + 1000 * ms, wheel)
 
 
 def test_a_rejected_velocity_keeps_the_previous_one_and_its_sign_is_dropped(running):
@@ -243,12 +228,12 @@ def test_a_rejected_velocity_keeps_the_previous_one_and_its_sign_is_dropped(runn
     spin_for(probe.executor, 0.1)
     probe.send(wheel, stamp, -0.2, 0.05, 4000.0)
     (msg,) = probe.wait_outputs(f'{wheel}/force', 1)
-    check(msg, forces_of(model, -0.2, 0.05, 4000.0, 28.0), 4000.0, stamp, wheel)
+    assert_output(msg, expected_forces(model, -0.2, 0.05, 4000.0, 28.0), 4000.0, stamp, wheel)
     probe.velocity[wheel].publish(velocity_msg(stamp + 1, math.nan))
     spin_for(probe.executor, 0.1)
     probe.send(wheel, stamp + 2, -0.2, 0.05, 4000.0)
     msg = probe.wait_outputs(f'{wheel}/force', 2)[1]
-    check(msg, forces_of(model, -0.2, 0.05, 4000.0, 28.0), 4000.0, stamp + 2, wheel)
+    assert_output(msg, expected_forces(model, -0.2, 0.05, 4000.0, 28.0), 4000.0, stamp + 2, wheel)
 
 
 def test_a_stamp_with_nanoseconds_of_a_full_second_is_rejected(running):
