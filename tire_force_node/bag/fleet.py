@@ -17,6 +17,7 @@ had failures redoes only what is missing. Each entry is written atomically.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import partial
 import hashlib
 import multiprocessing
 from multiprocessing.connection import wait
@@ -24,12 +25,12 @@ import os
 from pathlib import Path
 import pickle
 import shutil
-import signal
 import time
 from typing import Any, Callable, Dict, List, Optional, Sequence, Tuple
 
 from tire_force_node.bag.errors import BagError, ToolError
 from tire_force_node.common.atomic_write import atomic_path
+from tire_force_node.common.forked_jobs import Child
 
 #: Errors of a bag the task reports as such (anything else is named with its type).
 EXPECTED_ERRORS = (BagError, ToolError, OSError, ValueError)
@@ -165,42 +166,25 @@ def _in_processes(task: Task, paths: Sequence[Part], todo: Sequence[int],
     methods = multiprocessing.get_all_start_methods()
     context = multiprocessing.get_context('fork' if 'fork' in methods else 'spawn')
     queue = list(todo)
-    running: Dict[Any, Tuple[int, Any]] = {}  # a part's pipe end -> (index, process)
+    running: Dict[Any, Tuple[int, Child]] = {}  # a child's pipe end -> (index, child)
     try:
         while queue or running:
             while queue and len(running) < workers:
                 index = queue.pop(0)
-                receiver, sender = context.Pipe(duplex=False)
-                process = context.Process(target=_one_part, args=(task, paths[index], sender),
-                                          daemon=True)
-                process.start()
-                sender.close()
-                running[receiver] = (index, process)
+                child = Child.start(context, partial(guarded, task, paths[index]))
+                running[child.receiver] = (index, child)
             for receiver in wait(list(running)):
-                index, process = running.pop(receiver)
+                index, child = running.pop(receiver)
                 try:
-                    outcome = receiver.recv()
+                    outcome = child.answer()
                 except EOFError:  # the process ended without sending its result
-                    process.join()
                     path = paths[index][0]
                     outcome = BagFailure(path, f'{path}: the worker process died (exit code '
-                                         f'{process.exitcode})')
-                receiver.close()
-                process.join()
+                                         f'{child.process.exitcode})')
                 finish(index, outcome)
     finally:
-        for receiver, (_, process) in running.items():  # interrupted: stop the others
-            process.terminate()
-            process.join()
-            receiver.close()
-
-
-def _one_part(task: Task, part: Part, sender: Any) -> None:
-    """Send ``guarded(task, part)`` from a worker process (stopped by its parent only)."""
-    signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl-C reaches the parent, which stops us
-    signal.signal(signal.SIGTERM, signal.SIG_DFL)
-    sender.send(guarded(task, part))
-    sender.close()
+        for _, child in running.values():  # interrupted: stop the others
+            child.stop()
 
 
 def _on_dask(task: Task, paths: Sequence[Part], todo: Sequence[int],
