@@ -76,8 +76,8 @@ def _stamp(msg, now_ns: int) -> None:
     msg.header.stamp.sec, msg.header.stamp.nanosec = divmod(now_ns, 1_000_000_000)
 
 
-def run_publisher(rate: float, odom_rate: float, segments: Sequence[str],
-                  segment_s: float) -> int:
+def run_publisher(rate: float, odom_rate: float, imu_rate: Optional[float],
+                  segments: Sequence[str], segment_s: float) -> int:
     """Publish each segment's inputs at ``rate`` Hz; print ``start i`` / ``end i sent``."""
     rclpy.init()
     node = Node('bench_pair_publisher')
@@ -87,6 +87,7 @@ def run_publisher(rate: float, odom_rate: float, segments: Sequence[str],
                  for target in ESTIMATED}
     pair = [p for publishers in estimated.values() for p in publishers]
     odom_every = max(1, int(round(rate / odom_rate)))
+    imu_every = max(1, int(round(rate / (imu_rate or rate))))
     direct = [node.create_publisher(cls, f'{NAMESPACES["node"]}/{w}/{kind}', RELIABLE)
               for w in WHEELS for kind, cls in (('load', WrenchStamped),
                                                 ('velocity', TwistStamped),
@@ -108,7 +109,8 @@ def run_publisher(rate: float, odom_rate: float, segments: Sequence[str],
             now = time.time_ns()
             if target in estimated:
                 # Odometry first, as a stack's 50 Hz odometry lands beside a cycle.
-                sends = ((odom, imu, joints) if tick % odom_every == 0 else (imu, joints))
+                sends = ((odom,) if tick % odom_every == 0 else ()) + \
+                    ((imu,) if tick % imu_every == 0 else ()) + (joints,)
                 publishers = dict(zip(('joints', 'imu', 'odom'), estimated[target]))
                 for msg in sends:
                     _stamp(msg, now)
@@ -147,7 +149,8 @@ def start_targets(log_dir: Path, estimator_params: Sequence[str] = ()
 
 
 def measure(rate: float, odom_rate: float, segments: Sequence[str], segment_s: float,
-            log_dir: Path, estimator_params: Sequence[str] = ()) -> dict:
+            log_dir: Path, estimator_params: Sequence[str] = (),
+            imu_rate: Optional[float] = None) -> dict:
     """Run the segments; return per target: cycles sent, answered, CPU s, latencies ns."""
     targets = start_targets(log_dir, estimator_params)
     rclpy.init(args=[])  # not this command line: its NAME:=VALUE would read as remaps
@@ -165,8 +168,8 @@ def measure(rate: float, odom_rate: float, segments: Sequence[str], segment_s: f
     result = {t: {'sent': 0, 'cpu_s': 0.0} for t in NAMESPACES}
     publisher = subprocess.Popen(
         [sys.executable, __file__, 'publish', '--rate', str(rate), '--odom-rate',
-         str(odom_rate), '--segment-duration',
-         str(segment_s), '--segments', *segments], stdout=subprocess.PIPE, text=True)
+         str(odom_rate), '--segment-duration', str(segment_s), '--segments', *segments]
+        + (['--imu-rate', str(imu_rate)] if imu_rate else []), stdout=subprocess.PIPE, text=True)
     try:
         while any(s.get_publisher_count() < 1 for s in subscriptions):
             executor.spin_once(timeout_sec=0.05)
@@ -209,6 +212,43 @@ def percentile(values: Sequence[int], fraction: float) -> float:
     return values[min(len(values) - 1, int(fraction * len(values)))] if values else float('nan')
 
 
+def report(rate: float, odom_rate: float, imu_rate: Optional[float], duration: float,
+           blocks: int, estimator_params: Sequence[str]) -> Dict[str, tuple]:
+    """Run one interleaved measurement, print its lines; return {target: figures}.
+
+    Figures: (answered, sent, latency median us, p99 us, CPU us per cycle).
+    """
+    segments = list(BLOCK) * blocks
+    segment_s = duration / (len(segments) // 2)
+    log_dir = Path(os.environ.get('TMPDIR', '/tmp'))
+    print(f'{rate:g} Hz joint_states, {imu_rate or rate:g} Hz IMU, {odom_rate:g} Hz odometry, '
+          '4 wheels, '
+          f'{duration:g} s per target in {len(segments)} segments of {segment_s:g} s '
+          f'(domain {os.environ["ROS_DOMAIN_ID"]}, load average {os.getloadavg()[0]:.2f})',
+          flush=True)
+    result = measure(rate, odom_rate, segments, segment_s, log_dir, estimator_params,
+                     imu_rate)
+    rows = {}
+    for target, r in result.items():
+        latency = r['latency_ns']
+        rows[target] = (r['answered'], r['sent'],
+                        statistics.median(latency) / 1e3 if latency else float('nan'),
+                        percentile(latency, 0.99) / 1e3, r['cpu_s'] / max(r['sent'], 1) * 1e6)
+        print(f'{target:8s}: {r["answered"]} of {r["sent"]} cycles answered by all 4 wheels; '
+              f'latency median {rows[target][2]:.0f} us, p99 {rows[target][3]:.0f} us; CPU '
+              f'{rows[target][4]:.0f} us per cycle ({r["cpu_s"]:.2f} s)')
+    for target in ESTIMATED:
+        ratios = ratios_to_node(rows, target)
+        print(f'{target} / node: latency median x{ratios[0]:.2f}, p99 x{ratios[1]:.2f}, '
+              f'CPU per cycle x{ratios[2]:.2f}', flush=True)
+    return rows
+
+
+def ratios_to_node(rows: Dict[str, tuple], target: str) -> List[float]:
+    """Return ``target`` / node for latency median, p99 and CPU per cycle."""
+    return [a / b for a, b in zip(rows[target][2:], rows['node'][2:])]
+
+
 def main(argv: Optional[Sequence[str]] = None) -> int:
     """Run the benchmark (or, internally, its publisher) and print the figures."""
     parser = argparse.ArgumentParser(description=__doc__.strip().splitlines()[0])
@@ -217,6 +257,12 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
                         help='joint_states (and every other input) rate, Hz (default 100)')
     parser.add_argument('--odom-rate', type=float,
                         help='odometry rate, Hz (default: --rate); the IMU comes at --rate')
+    parser.add_argument('--imu-rate', type=float,
+                        help='IMU rate, Hz (default: --rate; sent with every n-th joint_states: '
+                        '--rate 1000 --imu-rate 200 sends it every 5th cycle)')
+    parser.add_argument('--sweep', action='store_true',
+                        help='run 100, 500 and 1000 Hz, each with 50 Hz odometry and with '
+                        'odometry at the joint_states rate, and print a markdown table')
     parser.add_argument('--duration', type=float, default=30.0,
                         help='seconds of traffic per target (default 30)')
     parser.add_argument('--blocks', type=int, default=3,
@@ -229,29 +275,28 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     args = parser.parse_args(argv)
     os.environ.setdefault('ROS_AUTOMATIC_DISCOVERY_RANGE', 'LOCALHOST')
     os.environ.setdefault('ROS_DOMAIN_ID', str(20 + os.getpid() % 70))
-    odom_rate = args.odom_rate or args.rate
     if args.mode == 'publish':
-        return run_publisher(args.rate, odom_rate, args.segments, args.segment_duration)
-    segments = list(BLOCK) * args.blocks
-    segment_s = args.duration / (len(segments) // 2)
-    log_dir = Path(os.environ.get('TMPDIR', '/tmp'))
-    print(f'{args.rate:g} Hz joint_states and IMU, {odom_rate:g} Hz odometry, 4 wheels, '
-          f'{args.duration:g} s per target in {len(segments)} segments of {segment_s:g} s '
-          f'(domain {os.environ["ROS_DOMAIN_ID"]}, load average {os.getloadavg()[0]:.2f})')
-    result = measure(args.rate, odom_rate, segments, segment_s, log_dir,
-                     args.estimator_param)
-    rows = {}
-    for target, r in result.items():
-        latency = r['latency_ns']
-        rows[target] = (statistics.median(latency) / 1e3 if latency else float('nan'),
-                        percentile(latency, 0.99) / 1e3, r['cpu_s'] / max(r['sent'], 1) * 1e6)
-        print(f'{target:8s}: {r["answered"]} of {r["sent"]} cycles answered by all 4 wheels; '
-              f'latency median {rows[target][0]:.0f} us, p99 {rows[target][1]:.0f} us; CPU '
-              f'{rows[target][2]:.0f} us per cycle ({r["cpu_s"]:.2f} s)')
-    for target in ESTIMATED:
-        ratios = [a / b for a, b in zip(rows[target], rows['node'])]
-        print(f'{target} / node: latency median x{ratios[0]:.2f}, p99 x{ratios[1]:.2f}, '
-              f'CPU per cycle x{ratios[2]:.2f}')
+        return run_publisher(args.rate, args.odom_rate, args.imu_rate, args.segments,
+                             args.segment_duration)
+    if not args.sweep:
+        report(args.rate, args.odom_rate or args.rate, args.imu_rate, args.duration,
+               args.blocks, args.estimator_param)
+        return 0
+    table = []
+    for rate in (100.0, 500.0, 1000.0):
+        for odom_rate in (50.0, rate):
+            rows = report(rate, odom_rate, None, args.duration, args.blocks,
+                          args.estimator_param)
+            table.append((rate, odom_rate, rows))
+    print('\n| joint_states / odometry [Hz] | target | answered | latency median [ms] '
+          '| p99 [ms] | CPU per cycle [ms] | / node: median, p99, CPU |')
+    print('|---|---|---:|---:|---:|---:|---|')
+    for rate, odom_rate, rows in table:
+        for target, (answered, sent, median, p99, cpu) in rows.items():
+            ratio = ('' if target == 'node' else
+                     ', '.join(f'{r:.2f}×' for r in ratios_to_node(rows, target)))
+            print(f'| {rate:g} / {odom_rate:g} | {target} | {answered} of {sent} | '
+                  f'{median / 1e3:.2f} | {p99 / 1e3:.2f} | {cpu / 1e3:.3f} | {ratio} |')
     return 0
 
 

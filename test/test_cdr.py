@@ -4,7 +4,8 @@ import math
 import struct
 
 from builtin_interfaces.msg import Time
-from geometry_msgs.msg import TwistStamped, Vector3, Vector3Stamped, Wrench, WrenchStamped
+from geometry_msgs.msg import (Twist, TwistStamped, Vector3, Vector3Stamped, Wrench,
+                               WrenchStamped)
 import pytest
 from rclpy.serialization import deserialize_message, serialize_message
 from rosbags.typesys import get_typestore, Stores
@@ -15,7 +16,8 @@ from tire_force_node.node.raw_endpoints import read_input
 
 NS = 1_000_000_000
 RCLPY = conversion.MessageClasses(time=Time, header=Header, vector3=Vector3, wrench=Wrench,
-                                  wrench_stamped=WrenchStamped)
+                                  wrench_stamped=WrenchStamped, vector3_stamped=Vector3Stamped,
+                                  twist=Twist, twist_stamped=TwistStamped)
 TYPESTORE = get_typestore(Stores.ROS2_JAZZY)
 #: frame_id lengths 0..16 put the first float64 at every padding (0 to 7 bytes).
 FRAMES = [''.join('abcdefghijklmnopq'[:n]) for n in range(17)] + ['räder/vorn']
@@ -68,6 +70,25 @@ def test_output_bytes_deserialize_to_the_built_message(frame_id):
         RCLPY, *args)
     assert TYPESTORE.deserialize_cdr(data, 'geometry_msgs/msg/WrenchStamped') \
         .wrench.torque.z == -12.0
+
+
+@pytest.mark.parametrize('frame_id', FRAMES)
+def test_estimator_output_bytes_deserialize_to_the_built_messages(frame_id):
+    stamp = 1_700_000_000 * NS + 987_654_321
+    cases = [
+        (conversion.load_cdr(stamp, frame_id, 4321.5), WrenchStamped,
+         conversion.build_load_msg(RCLPY, stamp, frame_id, 4321.5)),
+        (conversion.speed_cdr(stamp, frame_id, -12.25), TwistStamped,
+         conversion.build_speed_msg(RCLPY, stamp, frame_id, -12.25)),
+        (conversion.slip_cdr(stamp, frame_id, 0.05, -0.125, 0.0175), Vector3Stamped,
+         conversion.build_slip_msg(RCLPY, stamp, frame_id, 0.05, -0.125, 0.0175))]
+    for data, msg_type, built in cases:
+        assert deserialize_message(data, msg_type) == built
+    # The fields land where the node reads them (x forward speed, z load; kappa, alpha, camber).
+    assert deserialize_message(cases[0][0], WrenchStamped).wrench.force.z == 4321.5
+    assert deserialize_message(cases[1][0], TwistStamped).twist.linear.x == -12.25
+    assert conversion.slip_from_cdr(cases[2][0]) == conversion.SlipInput(stamp, 0.05, -0.125,
+                                                                         0.0175)
 
 
 def test_output_writer_stays_right_past_its_frame_cache():

@@ -174,6 +174,29 @@ def wrench_stamped_cdr(stamp: int, frame_id: str, fx: float, fy: float, fz: floa
                                  0.0, 0.0, float(mz))
 
 
+_VECTOR3_STAMPED = cdr.StampedWriter(3)
+
+
+def load_cdr(stamp: int, frame_id: str, normal_load: float) -> bytes:
+    """Return the serialized bytes of the :func:`build_load_msg` message (plain CDR)."""
+    return wrench_stamped_cdr(stamp, frame_id, 0.0, 0.0, normal_load, 0.0)
+
+
+def speed_cdr(stamp: int, frame_id: str, speed: float) -> bytes:
+    """Return the serialized bytes of the :func:`build_speed_msg` message (plain CDR)."""
+    sec, nanosec = stamp_fields(stamp)
+    # A TwistStamped is a header and six float64, as a WrenchStamped.
+    return _WRENCH_STAMPED.write(sec, nanosec, frame_id, float(speed), 0.0, 0.0, 0.0, 0.0, 0.0)
+
+
+def slip_cdr(stamp: int, frame_id: str, slip_ratio: float, slip_angle: float,
+             camber: float) -> bytes:
+    """Return the serialized bytes of the :func:`build_slip_msg` message (plain CDR)."""
+    sec, nanosec = stamp_fields(stamp)
+    return _VECTOR3_STAMPED.write(sec, nanosec, frame_id, float(slip_ratio), float(slip_angle),
+                                  float(camber))
+
+
 def _header(classes: MessageClasses, stamp: int, frame_id: str) -> Any:
     sec, nanosec = stamp_fields(stamp)
     return classes.header(stamp=classes.time(sec=sec, nanosec=nanosec), frame_id=frame_id)

@@ -43,10 +43,8 @@ import sys
 import time
 from typing import Any, Callable, Dict, List, Optional, Sequence, Tuple
 
-from builtin_interfaces.msg import Time
 from diagnostic_msgs.msg import DiagnosticArray
-from geometry_msgs.msg import (Twist, TwistStamped, Vector3, Vector3Stamped, Wrench,
-                               WrenchStamped)
+from geometry_msgs.msg import TwistStamped, Vector3Stamped, WrenchStamped
 from nav_msgs.msg import Odometry
 import numpy as np
 from rcl_interfaces.msg import SetParametersResult
@@ -55,7 +53,6 @@ from rclpy.node import Node
 from rclpy.parameter import Parameter
 from rclpy.qos import QoSProfile, ReliabilityPolicy
 from sensor_msgs.msg import Imu, JointState
-from std_msgs.msg import Header
 from tire_force_node.estimation import build_config, estimate, EstimatorConfig
 from tire_force_node.estimation.alignment import HELD, LiveAligner, Released, SampleBuffer, STALE
 from tire_force_node.estimation.body_motion import BodyMotion
@@ -85,12 +82,6 @@ OUTPUT_QOS = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE)
 MIN_WAIT_S = 0.0002
 #: How many cycles' steering angles the force arrows can look up by stamp.
 STEERING_KEPT = 200
-#: The rclpy message classes for tire_force_node.messages.conversion.
-MESSAGES = conversion.MessageClasses(
-    time=Time, header=Header, vector3=Vector3, wrench=Wrench, wrench_stamped=WrenchStamped,
-    vector3_stamped=Vector3Stamped, twist=Twist, twist_stamped=TwistStamped)
-
-
 #: One wheel's outputs of a cycle: (wheel, slip ratio, slip angle rad, camber rad, normal
 #: load N, wheel-plane speed m/s).
 CycleInput = Tuple[str, float, float, float, float, float]
@@ -144,8 +135,7 @@ class SlipEstimator(Node):
         self.counters = EstimatorCounters(airborne=dict.fromkeys(wheels, 0))
         self._reported = self.counters.snapshot()
         self._throttle = Throttle(LOG_THROTTLE_S)
-        self._outputs = {wheel: [(kind, self.create_publisher(msg_type, f'{wheel}/{kind}',
-                                                              OUTPUT_QOS))
+        self._outputs = {wheel: [self.create_publisher(msg_type, f'{wheel}/{kind}', OUTPUT_QOS)
                                  for kind, msg_type in (('load', WrenchStamped),
                                                         ('velocity', TwistStamped),
                                                         ('slip', Vector3Stamped))]
@@ -324,29 +314,22 @@ class SlipEstimator(Node):
         result = estimate(config, aligned_inputs(
             self._motion, np.array([stamp], dtype=np.int64), joints.velocity[None],
             joints.steering[None], item.imu[None], item.odom[None]))
-        cycle = []
-        for w, wheel in enumerate(config.wheels):
-            if not joints.usable[w]:
-                continue
-            cycle.append((wheel, float(result.slip_ratio[0, w]), float(result.slip_angle[0, w]),
-                          float(result.camber[0, w]), float(result.normal_load[0, w]),
-                          float(result.speed[0, w])))
-            if result.airborne[0, w]:
-                self.counters.airborne[wheel] += 1
-            messages = {
-                'load': conversion.build_load_msg(MESSAGES, stamp, wheel,
-                                                  result.normal_load[0, w]),
-                'velocity': conversion.build_speed_msg(MESSAGES, stamp, wheel,
-                                                       result.speed[0, w]),
-                'slip': conversion.build_slip_msg(MESSAGES, stamp, wheel,
-                                                  result.slip_ratio[0, w],
-                                                  result.slip_angle[0, w],
-                                                  result.camber[0, w])}
-            for kind, publisher in self._outputs[wheel]:
-                publisher.publish(messages[kind])
+        cycle = [(wheel, float(result.slip_ratio[0, w]), float(result.slip_angle[0, w]),
+                  float(result.camber[0, w]), float(result.normal_load[0, w]),
+                  float(result.speed[0, w]))
+                 for w, wheel in enumerate(config.wheels) if joints.usable[w]]
         self.counters.cycles += 1
+        # The pipeline's forces go out first: a controller waits for W/force, not W/slip.
         if self.on_cycle is not None:
             self.on_cycle(stamp, cycle)
+        for wheel, kappa, alpha, camber, normal_load, speed in cycle:
+            if result.airborne[0, config.wheels.index(wheel)]:
+                self.counters.airborne[wheel] += 1
+            load, velocity, slip = self._outputs[wheel]
+            # Serialized here (the messages conversion's bytes): rclpy objects cost more.
+            load.publish(conversion.load_cdr(stamp, wheel, normal_load))
+            velocity.publish(conversion.speed_cdr(stamp, wheel, speed))
+            slip.publish(conversion.slip_cdr(stamp, wheel, kappa, alpha, camber))
         self._steering[stamp] = joints.steering
         while len(self._steering) > STEERING_KEPT:
             self._steering.popitem(last=False)
