@@ -214,7 +214,8 @@ def percentile(values: Sequence[int], fraction: float) -> float:
 
 def report(rate: float, odom_rate: float, imu_rate: Optional[float], duration: float,
            blocks: int, estimator_params: Sequence[str]) -> Dict[str, tuple]:
-    """Run one interleaved measurement, print its lines; return {target: figures}.
+    """
+    Run one interleaved measurement, print its lines; return {target: figures}.
 
     Figures: (answered, sent, latency median us, p99 us, CPU us per cycle).
     """

@@ -67,6 +67,38 @@ def read_stamped(data: bytes, first: int, count: int) -> Tuple[int, int, Tuple[f
     return sec, nanosec, struct.unpack_from(f'{_BYTE_ORDER[kind]}{count}d', data, start)
 
 
+def read_after_strings(data: bytes, strings: int, count: int
+                       ) -> Tuple[int, int, Tuple[float, ...]]:
+    """
+    Return (stamp.sec, stamp.nanosec, floats) of a header, more strings, then float64.
+
+    ``strings``: the strings after the header's stamp, the frame_id included (2 for
+    ``nav_msgs/Odometry``: frame_id and child_frame_id); ``count`` float64 follow them.
+    """
+    kind = bytes(data[:2])
+    if kind not in _BYTE_ORDER:
+        raise UnsupportedEncoding(f'encapsulation {bytes(data[:4]).hex()} is not plain CDR')
+    order = _BYTE_ORDER[kind]
+    if len(data) < _ENCAPSULATION + _HEAD_SIZE:
+        raise MalformedMessage(f'{len(data)} bytes: too short for a std_msgs/Header')
+    sec, nanosec = struct.unpack_from(order + 'iI', data, _ENCAPSULATION)
+    offset = 8  # from the end of the encapsulation: CDR aligns relative to there
+    for _ in range(strings):
+        offset = (offset + 3) // 4 * 4
+        if _ENCAPSULATION + offset + 4 > len(data):
+            raise MalformedMessage(f'{len(data)} bytes: too short for its strings')
+        (length,) = struct.unpack_from(order + 'I', data, _ENCAPSULATION + offset)
+        if length == 0 or length > MAX_FRAME_ID_BYTES:
+            raise MalformedMessage(f'a string of {length} bytes (its NUL included): not '
+                                   f'within 1 to {MAX_FRAME_ID_BYTES} bytes')
+        offset += 4 + length
+    start = _ENCAPSULATION + (offset + 7) // 8 * 8
+    if start + 8 * count > len(data):
+        raise MalformedMessage(f'{len(data)} bytes: too short for {count} float64 fields '
+                               'after its strings')
+    return sec, nanosec, struct.unpack_from(f'{order}{count}d', data, start)
+
+
 def _fields_offset(string_length: int) -> int:
     """Return the byte offset of the first float64 after a header with that string."""
     end = _HEAD_SIZE + string_length

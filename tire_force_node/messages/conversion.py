@@ -70,10 +70,11 @@ def stamp_ns(header: Any) -> int:
     if len(header.frame_id.encode()) + 1 > cdr.MAX_FRAME_ID_BYTES:
         raise InputError(f'malformed message: a frame_id of {len(header.frame_id)} '
                          f'characters: longer than the {cdr.MAX_FRAME_ID_BYTES} bytes allowed')
-    return _stamp_ns(int(header.stamp.sec), int(header.stamp.nanosec))
+    return stamp_from_fields(int(header.stamp.sec), int(header.stamp.nanosec))
 
 
-def _stamp_ns(sec: int, nanosec: int) -> int:
+def stamp_from_fields(sec: int, nanosec: int) -> int:
+    """Return a stamp's (sec, nanosec) in integer nanoseconds; ``InputError`` if invalid."""
     if sec < 0 or not 0 <= nanosec < NS_PER_S:
         raise InputError(f'invalid header stamp {sec}.{nanosec:09d} (negative or out of range)')
     return sec * NS_PER_S + nanosec
@@ -114,7 +115,7 @@ def _read_cdr(data: bytes, first: int, count: int) -> Tuple[int, Tuple[float, ..
         sec, nanosec, floats = cdr.read_stamped(data, first, count)
     except cdr.MalformedMessage as error:
         raise InputError(f'malformed message: {error}') from None
-    return _stamp_ns(sec, nanosec), floats
+    return stamp_from_fields(sec, nanosec), floats
 
 
 def slip_from_cdr(data: bytes) -> SlipInput:

@@ -25,9 +25,10 @@ otherwise ``InputError`` says which field.
 from __future__ import annotations
 
 import math
-from typing import Any, Sequence, Tuple
+from typing import Any, NamedTuple, Sequence, Tuple
 
-from tire_force_node.messages.conversion import InputError, stamp_ns
+from tire_force_node.messages import cdr
+from tire_force_node.messages.conversion import InputError, stamp_from_fields, stamp_ns
 
 JOINT_STATE = 'sensor_msgs/msg/JointState'
 IMU = 'sensor_msgs/msg/Imu'
@@ -91,18 +92,82 @@ def imu_from_msg(msg: Any) -> Tuple[int, Tuple[float, ...]]:
     The row: f_x, f_y, f_z (m/s^2), angular velocity x, y, z (rad/s), the up direction in
     the sensor frame (level (0, 0, 1) when no orientation is provided), provided (1 or 0).
     """
-    stamp, row = _stamp(msg), _row(msg, IMU_FIELDS)
+    return _imu_row(_stamp(msg), _row(msg, IMU_FIELDS), msg.orientation,
+                    float(msg.orientation_covariance[0]))
+
+
+def _imu_row(stamp: int, row: Tuple[float, ...], orientation: Any,
+             covariance_0: float) -> Tuple[int, Tuple[float, ...]]:
     # An all-zero quaternion is a driver that never set it: no orientation, as REP 145's -1.
-    provided = float(msg.orientation_covariance[0]) != -1.0 and any(
-        float(getattr(msg.orientation, name)) != 0.0 for name in 'xyzw')
-    up = up_direction(msg.orientation, 'orientation') if provided else (0.0, 0.0, 1.0)
+    provided = covariance_0 != -1.0 and any(
+        float(getattr(orientation, name)) != 0.0 for name in 'xyzw')
+    up = up_direction(orientation, 'orientation') if provided else (0.0, 0.0, 1.0)
     return stamp, row + up + (1.0 if provided else 0.0,)
 
 
 def odom_from_msg(msg: Any) -> Tuple[int, Tuple[float, ...]]:
     """Return (stamp ns, (vx, vy m/s, yaw rate rad/s, up x, y, z)) of an Odometry message."""
+    if len(msg.child_frame_id.encode()) + 1 > cdr.MAX_FRAME_ID_BYTES:
+        raise InputError(f'malformed message: a child_frame_id of {len(msg.child_frame_id)} '
+                         f'characters: longer than the {cdr.MAX_FRAME_ID_BYTES} bytes allowed')
     return _stamp(msg), _row(msg, ODOM_FIELDS) + up_direction(
         msg.pose.pose.orientation, 'pose.pose.orientation', zero_is_level=True)
+
+
+class _Quaternion(NamedTuple):
+    x: float
+    y: float
+    z: float
+    w: float
+
+
+#: float64 fields of a serialized Imu after its header: orientation (4), its covariance
+#: (9), angular_velocity (3), its covariance (9), linear_acceleration (3), its covariance.
+_IMU_FLOATS = 37
+#: ... of an Odometry after its header and child_frame_id: pose (position 3, orientation
+#: 4, covariance 36), then twist (linear 3, angular 3, covariance 36).
+_ODOM_FLOATS = 85
+
+
+def _cdr_stamp(sec: int, nanosec: int) -> int:
+    stamp = stamp_from_fields(sec, nanosec)
+    if stamp == 0:
+        raise InputError('header stamp is zero: inputs are aligned by stamp, so every '
+                         'message must be stamped')
+    return stamp
+
+
+def _checked(fields: Sequence[str], values: Sequence[float]) -> Tuple[float, ...]:
+    for field, value in zip(fields, values):
+        if not math.isfinite(value):
+            raise InputError(f'{field} is {value} (not finite)')
+    return tuple(values)
+
+
+def imu_from_cdr(data: bytes) -> Tuple[int, Tuple[float, ...]]:
+    """
+    Read serialized Imu bytes (plain CDR) as :func:`imu_from_msg` reads the message.
+
+    Raises ``InputError`` as it does (``malformed message: ...`` for bytes too short), and
+    ``cdr.UnsupportedEncoding`` for another encoding (deserialize and use the msg form).
+    """
+    try:
+        sec, nanosec, v = cdr.read_after_strings(data, 1, _IMU_FLOATS)
+    except cdr.MalformedMessage as error:
+        raise InputError(f'malformed message: {error}') from None
+    row = _checked(IMU_FIELDS, v[25:28] + v[13:16])
+    return _imu_row(_cdr_stamp(sec, nanosec), row, _Quaternion(*v[0:4]), v[4])
+
+
+def odom_from_cdr(data: bytes) -> Tuple[int, Tuple[float, ...]]:
+    """Read serialized Odometry bytes as :func:`odom_from_msg` (see :func:`imu_from_cdr`)."""
+    try:
+        sec, nanosec, v = cdr.read_after_strings(data, 2, _ODOM_FLOATS)
+    except cdr.MalformedMessage as error:
+        raise InputError(f'malformed message: {error}') from None
+    row = _checked(ODOM_FIELDS, (v[43], v[44], v[48]))
+    return _cdr_stamp(sec, nanosec), row + up_direction(
+        _Quaternion(*v[3:7]), 'pose.pose.orientation', zero_is_level=True)
 
 
 def joint_state_from_msg(msg: Any) -> Tuple[int, Sequence[str], Sequence[float],

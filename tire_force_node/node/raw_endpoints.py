@@ -19,6 +19,8 @@ from tire_force_node.messages import cdr, conversion
 #: Longest serialized input message taken, bytes: larger ones are rejected unread (the
 #: node's inputs are a header and at most 13 float64; see cdr.MAX_FRAME_ID_BYTES).
 MAX_INPUT_BYTES = 1024
+#: ... for the estimator's Imu and Odometry (37 and 85 float64, up to two frame ids).
+MAX_SENSOR_BYTES = 2048
 #: No QoS event handlers: they cost on every executor wake-up; endpoint_check reports
 #: incompatible peers instead.
 NO_SUBSCRIPTION_EVENTS = SubscriptionEventCallbacks(use_default_callbacks=False)
@@ -38,16 +40,16 @@ Value = TypeVar('Value')
 
 
 def read_input(data: bytes, from_cdr: Callable[[bytes], Value], msg_type: Any,
-               from_msg: Callable[[Any], Value]) -> Value:
+               from_msg: Callable[[Any], Value], max_bytes: int = MAX_INPUT_BYTES) -> Value:
     """
     Return the model input of a serialized message; raise ``InputError`` if unusable.
 
     Plain CDR is read directly (``from_cdr``); another encoding is deserialized by the
     middleware as ``msg_type`` and read with ``from_msg``, by the same checks. Bytes
-    longer than ``MAX_INPUT_BYTES`` are rejected unread.
+    longer than ``max_bytes`` are rejected unread.
     """
-    if len(data) > MAX_INPUT_BYTES:
-        raise conversion.InputError(f'{len(data)} bytes: longer than the {MAX_INPUT_BYTES} '
+    if len(data) > max_bytes:
+        raise conversion.InputError(f'{len(data)} bytes: longer than the {max_bytes} '
                                     'bytes an input message may have (an over-long frame_id?)')
     try:
         return from_cdr(data)

@@ -67,7 +67,9 @@ from tire_force_node.node.estimator_diagnostics import EstimatorCounters, status
 from tire_force_node.node.estimator_parameters import descriptor
 from tire_force_node.node.force_markers import arrows
 from tire_force_node.node.pair_parameter_service import estimator_services
-from tire_force_node.node.raw_endpoints import qos_profile, take_waiting
+from tire_force_node.node.raw_endpoints import (MAX_SENSOR_BYTES, NO_PUBLISHER_EVENTS,
+                                                NO_SUBSCRIPTION_EVENTS, qos_profile,
+                                                read_input, take_waiting)
 from tire_force_node.node.serve import serve
 from tire_force_node.node.stamp_gaps import StampGaps
 from visualization_msgs.msg import MarkerArray
@@ -135,22 +137,29 @@ class SlipEstimator(Node):
         self.counters = EstimatorCounters(airborne=dict.fromkeys(wheels, 0))
         self._reported = self.counters.snapshot()
         self._throttle = Throttle(LOG_THROTTLE_S)
-        self._outputs = {wheel: [self.create_publisher(msg_type, f'{wheel}/{kind}', OUTPUT_QOS)
+        self._outputs = {wheel: [self.create_publisher(msg_type, f'{wheel}/{kind}', OUTPUT_QOS,
+                                                       event_callbacks=NO_PUBLISHER_EVENTS)
                                  for kind, msg_type in (('load', WrenchStamped),
                                                         ('velocity', TwistStamped),
                                                         ('slip', Vector3Stamped))]
                          for wheel in wheels}
         inputs = qos_profile('best_effort', INPUT_DEPTH)
+        # Raw bytes, read by the messages room (rclpy's Imu and Odometry objects cost more
+        # than the rest of a sample's handling); no QoS event handlers, as the force node's.
         self._sensors = [
-            (self.create_subscription(Imu, 'imu', self._on_imu, inputs), self._add_imu),
-            (self.create_subscription(Odometry, 'odom', self._on_odom, inputs),
+            (self.create_subscription(Imu, 'imu', self._on_imu, inputs, raw=True,
+                                      event_callbacks=NO_SUBSCRIPTION_EVENTS), self._add_imu),
+            (self.create_subscription(Odometry, 'odom', self._on_odom, inputs, raw=True,
+                                      event_callbacks=NO_SUBSCRIPTION_EVENTS),
              self._add_odom)]
         self._joint_stamps = StampGaps()
-        self.create_subscription(JointState, 'joint_states', self._on_joint_states, inputs)
+        self.create_subscription(JointState, 'joint_states', self._on_joint_states, inputs,
+                                 event_callbacks=NO_SUBSCRIPTION_EVENTS)
         self._steady = Clock(clock_type=ClockType.STEADY_TIME)
         self._wait_timer = self.create_timer(1.0, self._on_wait_timer, clock=self._steady,
                                              autostart=False)
-        self._diagnostics = self.create_publisher(DiagnosticArray, '/diagnostics', 10)
+        self._diagnostics = self.create_publisher(DiagnosticArray, '/diagnostics', 10,
+                                                  event_callbacks=NO_PUBLISHER_EVENTS)
         self._reported_at = self.get_clock().now().nanoseconds
         self.create_timer(DIAGNOSTICS_PERIOD_S, self._publish_diagnostics)
         self._forces: List[Optional[Tuple[float, float]]] = [None] * len(wheels)
@@ -220,20 +229,22 @@ class SlipEstimator(Node):
             more = f' ({suppressed} more since the last report)' if suppressed else ''
             self.get_logger().warning(text + more)
 
-    def _add_sensor(self, topic: str, buffer: SampleBuffer, read: Any, msg: Any) -> None:
+    def _add_sensor(self, topic: str, buffer: SampleBuffer, read: Any, data: bytes) -> None:
         setattr(self.counters, topic, getattr(self.counters, topic) + 1)
         try:
-            stamp, row = read(msg)
+            stamp, row = read_input(data, *read, max_bytes=MAX_SENSOR_BYTES)
         except conversion.InputError as error:
             self._problem('rejected', f'{topic} rejected: {error}')
             return
         buffer.add(stamp, row)
 
-    def _add_imu(self, msg: Imu) -> None:
-        self._add_sensor('imu', self._aligner.imu, vehicle.imu_from_msg, msg)
+    def _add_imu(self, data: bytes) -> None:
+        self._add_sensor('imu', self._aligner.imu,
+                         (vehicle.imu_from_cdr, Imu, vehicle.imu_from_msg), data)
 
-    def _add_odom(self, msg: Odometry) -> None:
-        self._add_sensor('odom', self._aligner.odom, vehicle.odom_from_msg, msg)
+    def _add_odom(self, data: bytes) -> None:
+        self._add_sensor('odom', self._aligner.odom,
+                         (vehicle.odom_from_cdr, Odometry, vehicle.odom_from_msg), data)
 
     def _take_sensors(self) -> None:
         """Take every IMU and odometry sample waiting (see the module's docstring)."""
@@ -241,13 +252,13 @@ class SlipEstimator(Node):
             for msg in take_waiting(subscription):
                 add(msg)
 
-    def _on_imu(self, msg: Imu) -> None:
-        self._add_imu(msg)
+    def _on_imu(self, data: bytes) -> None:
+        self._add_imu(data)
         self._take_sensors()
         self._release()
 
-    def _on_odom(self, msg: Odometry) -> None:
-        self._add_odom(msg)
+    def _on_odom(self, data: bytes) -> None:
+        self._add_odom(data)
         self._take_sensors()
         self._release()
 
