@@ -67,6 +67,11 @@ tire_slip_estimator:
     # Longest distance between a joint_states stamp and the odometry samples used for it (by header
     #   stamps); farther ones are stale: no output; unit: s; allowed: (0, 86400]
     odom_timeout: 0.1
+    # How odometry is aligned to a joint_states stamp: 'interpolate' between the samples around it
+    #   (live, a message waits up to max_wait for the sample after it), or 'latest': the latest
+    #   sample at or before it (live, no wait: for odometry slower than joint_states where latency
+    #   counts); allowed: one of interpolate, latest
+    odom_alignment: interpolate
     # Where the yaw rate comes from: the IMU's body rates turned about the vertical (levelled by
     #   the attitude), or the odometry's twist.angular.z; allowed: one of imu, odom
     yaw_rate_source: imu

@@ -251,6 +251,30 @@ def test_live_alignment_waits_then_holds():
     assert ready.odom_outcome == INTERPOLATED and ready.odom.tolist() == [2.0 + 3.0 * 2 / 3]
 
 
+def test_causal_alignment_uses_no_later_sample_and_is_not_waited_for():
+    stamps = np.array([100, 120, 140, 300]) * MS
+    values = np.array([[0.0], [2.0], [4.0], [6.0]])
+    query = np.array([120, 125, 150, 90, 240]) * MS
+    out, how = align(query, stamps, values, 80 * MS, causal=True)
+    # 125: between 120 and 140, but only 120 (at or before) counts: held, not interpolated.
+    assert how.tolist() == [EXACT, HELD, HELD, STALE, STALE]
+    assert out[:3, 0].tolist() == [2.0, 2.0, 4.0]
+    aligner = LiveAligner(SampleBuffer(100 * MS, 1), SampleBuffer(100 * MS, 1, causal=True),
+                          max_wait_s=0.05)
+    aligner.odom.add(0, (2.0,))
+    aligner.odom.add(20 * MS, (9.0,))  # after the stamp: a causal stream ignores it
+    aligner.imu.add(10 * MS, (1.0,))
+    aligner.push(10 * MS, 1.0, 'a')
+    (ready,) = aligner.release(1.0)  # covered by the IMU alone, no wait for the odometry
+    assert not ready.waited_out
+    assert (ready.odom_outcome, ready.odom.tolist()) == (HELD, [2.0])
+    aligner.odom.causal = False  # 'interpolate': the same samples interpolate
+    aligner.push(15 * MS, 1.0, 'b')
+    aligner.imu.add(15 * MS, (1.0,))
+    (ready,) = aligner.release(1.0)
+    assert (ready.odom_outcome, ready.odom.tolist()) == (INTERPOLATED, [2.0 + 7.0 * 0.75])
+
+
 # Joints ---------------------------------------------------------------------------------
 
 def test_joint_reader_finds_names_in_any_order_and_reports_missing_ones(car):

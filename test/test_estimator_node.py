@@ -244,6 +244,26 @@ def test_mounting_filter_and_observer_give_the_offline_numbers_bit_for_bit(syste
         assert result.successful, result.reason
 
 
+def test_latest_odometry_is_not_waited_for_and_gives_the_offline_numbers(system, tmp_path):
+    # 50 Hz odometry, sent before the joint_states of its stamp: with 'latest' no stamp
+    # waits for the next odometry sample, and the offline rule holds the one before.
+    node, feeder, probe = system
+    waited_out = node.counters.waited_out
+    assert probe.set_atomically(odom_alignment='latest').successful
+    try:
+        assert node.config['odom_alignment'] == 'latest'
+        latest = assert_live_equals_offline(node, feeder, tmp_path / 'a', node.config,
+                                            ('/odom', '/imu', '/joint_states'))
+        assert node.counters.waited_out == waited_out  # not even the last stamp waited
+    finally:
+        assert probe.set_atomically(odom_alignment='interpolate').successful
+    interpolated = offline_outputs(tmp_path / 'b', drive.drive_messages(duration=1.5),
+                                   node.config)
+    # The rule changed the numbers (held, not interpolated, odometry at every other stamp).
+    assert [v for _, v in latest[('front_left', 'slip')]] != \
+        [v for _, v in interpolated[('front_left', 'slip')]]
+
+
 def test_an_orientation_that_is_no_unit_quaternion_is_counted_and_not_used(system):
     node, feeder, _ = system
     feeder.clear()

@@ -135,11 +135,13 @@ def _add_joint_state(joints: JointStates, reader: JointReader, log_time: int,
 
 
 def _aligned(stream: Stream, query: np.ndarray, width: int, timeout_s: float,
-             summary: Summary, kind: str) -> Tuple[np.ndarray, np.ndarray]:
+             summary: Summary, kind: str, causal: bool = False
+             ) -> Tuple[np.ndarray, np.ndarray]:
     """Return the stream's rows at ``query`` and which are usable; count the outcomes."""
     stamps, rows, _ = sorted_stream(np.array(stream.stamps, dtype=np.int64),
                                     np.array(stream.rows, dtype=float).reshape(-1, width))
-    values, outcome = align(query, stamps, rows, int(round(timeout_s * conversion.NS_PER_S)))
+    values, outcome = align(query, stamps, rows, int(round(timeout_s * conversion.NS_PER_S)),
+                            causal)
     summary.outcomes[kind] = {name: int(np.count_nonzero(outcome == code))
                               for code, name in enumerate(OUTCOMES)}
     return values, outcome != STALE
@@ -159,7 +161,8 @@ def estimate_all(config: EstimatorConfig, joints: JointStates, imu: Stream, odom
     imu_rows, imu_ok = _aligned(imu, query, vehicle.IMU_WIDTH, config['imu_timeout'],
                                 summary, 'imu')
     odom_rows, odom_ok = _aligned(odom, query, vehicle.ODOM_WIDTH,
-                                  config['odom_timeout'], summary, 'odom')
+                                  config['odom_timeout'], summary, 'odom',
+                                  config['odom_alignment'] == 'latest')
     summary.stale = {'imu': int(np.count_nonzero(~imu_ok)),
                      'odom': int(np.count_nonzero(~odom_ok))}
     usable_stamps = np.flatnonzero(imu_ok & odom_ok)

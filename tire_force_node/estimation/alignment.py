@@ -11,6 +11,9 @@ stream's timeout T (integer nanoseconds throughout):
    gap): a's values;
 4. ``STALE`` otherwise (no sample at or before t within T): no output for t.
 
+A causal stream (odometry with ``odom_alignment: latest``) skips rule 2: a sample after t
+is never used, so the node never waits for one.
+
 :func:`align` applies it to any number of query stamps at once. The offline tool calls it
 with a whole stream; the node (:class:`LiveAligner`) with the one or two samples around the
 stamp, after waiting (``max_wait``) for a sample at or after it: the same function on the
@@ -32,7 +35,7 @@ KEEP_NS = 1_000_000_000
 
 
 def align(query_ns: np.ndarray, sample_ns: np.ndarray, values: np.ndarray,
-          timeout_ns: int) -> Tuple[np.ndarray, np.ndarray]:
+          timeout_ns: int, causal: bool = False) -> Tuple[np.ndarray, np.ndarray]:
     """
     Return (values at each query stamp, outcome of each) by the module's rule.
 
@@ -40,6 +43,7 @@ def align(query_ns: np.ndarray, sample_ns: np.ndarray, values: np.ndarray,
     :param sample_ns: int64 stamps of the stream, sorted ascending, no repeats, shape (M,).
     :param values: the stream's values, shape (M, K).
     :param timeout_ns: the stream's timeout T.
+    :param causal: use no sample after a query stamp (EXACT, HELD or STALE only).
     :returns: (N, K) float array (NaN where STALE) and (N,) int array of outcomes.
     """
     query_ns = np.asarray(query_ns, dtype=np.int64)
@@ -55,6 +59,8 @@ def align(query_ns: np.ndarray, sample_ns: np.ndarray, values: np.ndarray,
     exact = (after < count) & (sample_ns[at] == query_ns)
     has_before = (after > 0) & (query_ns - sample_ns[before] <= timeout_ns)
     has_after = (after < count) & (sample_ns[at] - query_ns <= timeout_ns)
+    if causal:
+        has_after &= exact
     outcome = np.full(len(query_ns), STALE)
     outcome[has_before] = HELD
     outcome[has_before & has_after] = INTERPOLATED
@@ -86,10 +92,12 @@ def sorted_stream(stamp_ns: np.ndarray, values: np.ndarray
 class SampleBuffer:
     """A live stream's recent samples, sorted by stamp (arrival order may differ)."""
 
-    def __init__(self, timeout_ns: int, width: int) -> None:
+    def __init__(self, timeout_ns: int, width: int, causal: bool = False) -> None:
         """Keep samples of ``width`` values for a stream with timeout ``timeout_ns``."""
         self.timeout_ns = timeout_ns
         self.width = width
+        #: Use no sample after a query stamp (see :func:`align`): nothing to wait for.
+        self.causal = causal
         self._stamps: List[int] = []
         self._rows: List[Tuple[float, ...]] = []
 
@@ -135,7 +143,7 @@ class SampleBuffer:
         values, outcome = align(np.array([stamp_ns], dtype=np.int64),
                                 np.array(stamps, dtype=np.int64),
                                 np.array(rows, dtype=float).reshape(len(stamps), self.width),
-                                self.timeout_ns)
+                                self.timeout_ns, self.causal)
         return values[0], int(outcome[0])
 
 
@@ -159,7 +167,8 @@ class LiveAligner(Generic[Payload]):
     The node's alignment: joint_states messages wait until IMU and odometry cover them.
 
     A message is decided once both streams hold a sample at or after its stamp (so the
-    sample of the same stamp, or the one after it for interpolation, is there), or
+    sample of the same stamp, or the one after it for interpolation, is there; a causal
+    stream is not waited for), or
     ``max_wait_s`` after its arrival, whichever is first; messages are released in stamp
     order. Each message keeps the ``max_wait_s`` of its arrival (a message uses the
     parameters of its arrival: a change applies to the messages after it).
@@ -191,7 +200,7 @@ class LiveAligner(Generic[Payload]):
         released = []
         while self._pending:
             stamp, deadline, payload = self._pending[0]
-            covered = all(s.latest_ns is not None and s.latest_ns >= stamp
+            covered = all(s.causal or (s.latest_ns is not None and s.latest_ns >= stamp)
                           for s in (self.imu, self.odom))
             waited_out = now_s >= deadline
             if not (covered or waited_out or len(self._pending) > self.max_pending):

@@ -12,7 +12,7 @@ The names are the contract shared by the node ``tire_slip_estimator`` and the of
   where the CG is relative to the odometry child frame;
 * ``odom.yaw_offset``, ``odom.lateral_velocity_offset``: the odometry twist's misalignment;
   ``imu.gyro_bias_x``, ``_y``, ``_z``: the gyro's bias (all found by ``tire_force_calibrate``);
-* ``min_speed``, ``imu_timeout``, ``odom_timeout``, ``yaw_rate_source``;
+* ``min_speed``, ``imu_timeout``, ``odom_timeout``, ``odom_alignment``, ``yaw_rate_source``;
 * ``imu.*``: the IMU's position and mounting rotation; ``attitude_source`` and
   ``attitude_filter.time_constant``; ``lateral_velocity_source``, ``observer.*`` and the
   axles' cornering stiffnesses ``vehicle.*_cornering_stiffness``.
@@ -215,6 +215,11 @@ GLOBAL_SPECS: Tuple[Spec, ...] = (
     Spec('odom_timeout', 'float', 0.1, 's', 'Longest distance between a joint_states stamp '
          'and the odometry samples used for it (by header stamps); farther ones are stale: '
          'no output', minimum=0.0, minimum_open=True, maximum=86400.0),
+    Spec('odom_alignment', 'string', 'interpolate', '', 'How odometry is aligned to a '
+         "joint_states stamp: 'interpolate' between the samples around it (live, a message "
+         "waits up to max_wait for the sample after it), or 'latest': the latest sample at or "
+         'before it (live, no wait: for odometry slower than joint_states where latency '
+         'counts)', choices=('interpolate', 'latest')),
     Spec('yaw_rate_source', 'string', 'imu', '', "Where the yaw rate comes from: the IMU's "
          'body rates turned about the vertical (levelled by the attitude), or the '
          "odometry's twist.angular.z", choices=YAW_RATE_SOURCES),

@@ -132,7 +132,8 @@ class SlipEstimator(Node):
         self._motion = BodyMotion(config)
         self._aligner: LiveAligner = LiveAligner(
             SampleBuffer(_ns(config['imu_timeout']), vehicle.IMU_WIDTH),
-            SampleBuffer(_ns(config['odom_timeout']), vehicle.ODOM_WIDTH),
+            SampleBuffer(_ns(config['odom_timeout']), vehicle.ODOM_WIDTH,
+                         config['odom_alignment'] == 'latest'),
             config['max_wait'])
         self.counters = EstimatorCounters(airborne=dict.fromkeys(wheels, 0))
         self._reported = self.counters.snapshot()
@@ -216,6 +217,7 @@ class SlipEstimator(Node):
         self._motion = BodyMotion(config)  # a new set starts the observers afresh
         self._aligner.imu.timeout_ns = _ns(config['imu_timeout'])
         self._aligner.odom.timeout_ns = _ns(config['odom_timeout'])
+        self._aligner.odom.causal = config['odom_alignment'] == 'latest'
         self._aligner.max_wait_s = config['max_wait']
 
     # Inputs -----------------------------------------------------------------------------
