@@ -84,14 +84,15 @@ def run_publisher(rate: float, odom_rate: float, imu_rate: Optional[float],
     estimated = {target: [node.create_publisher(cls, f'{NAMESPACES[target]}/{topic}', RELIABLE)
                           for topic, cls in (('joint_states', JointState), ('imu', Imu),
                                              ('odom', Odometry))]
-                 for target in ESTIMATED}
+                 for target in ESTIMATED if target in segments}
     pair = [p for publishers in estimated.values() for p in publishers]
     odom_every = max(1, int(round(rate / odom_rate)))
     imu_every = max(1, int(round(rate / (imu_rate or rate))))
     direct = [node.create_publisher(cls, f'{NAMESPACES["node"]}/{w}/{kind}', RELIABLE)
               for w in WHEELS for kind, cls in (('load', WrenchStamped),
                                                 ('velocity', TwistStamped),
-                                                ('slip', Vector3Stamped))]
+                                                ('slip', Vector3Stamped))
+              if 'node' in segments]
     while any(p.get_subscription_count() < 1 for p in pair + direct):
         time.sleep(0.05)
     time.sleep(1.0)
@@ -128,7 +129,7 @@ def run_publisher(rate: float, odom_rate: float, imu_rate: Optional[float],
     return 0
 
 
-def start_targets(log_dir: Path, estimator_params: Sequence[str] = ()
+def start_targets(log_dir: Path, targets: Sequence[str], estimator_params: Sequence[str] = ()
                   ) -> Dict[str, List[subprocess.Popen]]:
     """Start the pair and the lone force node (the node's defaults, demo-car estimator)."""
     extra = [arg for param in estimator_params for arg in ('-p', param)]
@@ -142,30 +143,32 @@ def start_targets(log_dir: Path, estimator_params: Sequence[str] = ()
             command += extra
         with open(log_dir / f'{namespace.strip("/").replace("/", "_")}_{name}.log', 'w') as log:
             return subprocess.Popen(command, stdout=log, stderr=subprocess.STDOUT)
-    return {'pipeline': [start('tire_force_pipeline', NAMESPACES['pipeline'])],
-            'pair': [start('tire_slip_estimator', NAMESPACES['pair']),
-                     start('tire_force_node', NAMESPACES['pair'])],
-            'node': [start('tire_force_node', NAMESPACES['node'])]}
+    commands = {'pipeline': [('tire_force_pipeline', NAMESPACES['pipeline'])],
+                'pair': [('tire_slip_estimator', NAMESPACES['pair']),
+                         ('tire_force_node', NAMESPACES['pair'])],
+                'node': [('tire_force_node', NAMESPACES['node'])]}
+    return {target: [start(*command) for command in commands[target]] for target in targets}
 
 
 def measure(rate: float, odom_rate: float, segments: Sequence[str], segment_s: float,
             log_dir: Path, estimator_params: Sequence[str] = (),
             imu_rate: Optional[float] = None) -> dict:
     """Run the segments; return per target: cycles sent, answered, CPU s, latencies ns."""
-    targets = start_targets(log_dir, estimator_params)
+    chosen = [target for target in NAMESPACES if target in segments]
+    targets = start_targets(log_dir, chosen, estimator_params)
     rclpy.init(args=[])  # not this command line: its NAME:=VALUE would read as remaps
     listener = Node('bench_pair_listener')
     executor = SingleThreadedExecutor()
     executor.add_node(listener)
-    answers: Dict[str, Dict[int, List[int]]] = {t: {} for t in NAMESPACES}
+    answers: Dict[str, Dict[int, List[int]]] = {t: {} for t in chosen}
 
     def record(target: str, msg: WrenchStamped) -> None:
         stamp = msg.header.stamp.sec * 1_000_000_000 + msg.header.stamp.nanosec
         answers[target].setdefault(stamp, []).append(time.time_ns())
     subscriptions = [listener.create_subscription(
         WrenchStamped, f'{ns}/{w}/force', lambda msg, t=target: record(t, msg), RELIABLE)
-        for target, ns in NAMESPACES.items() for w in WHEELS]
-    result = {t: {'sent': 0, 'cpu_s': 0.0} for t in NAMESPACES}
+        for target, ns in NAMESPACES.items() if target in chosen for w in WHEELS]
+    result = {t: {'sent': 0, 'cpu_s': 0.0} for t in chosen}
     publisher = subprocess.Popen(
         [sys.executable, __file__, 'publish', '--rate', str(rate), '--odom-rate',
          str(odom_rate), '--segment-duration', str(segment_s), '--segments', *segments]
@@ -213,14 +216,15 @@ def percentile(values: Sequence[int], fraction: float) -> float:
 
 
 def report(rate: float, odom_rate: float, imu_rate: Optional[float], duration: float,
-           blocks: int, estimator_params: Sequence[str]) -> Dict[str, tuple]:
+           blocks: int, estimator_params: Sequence[str],
+           targets: Sequence[str] = tuple(NAMESPACES)) -> Dict[str, tuple]:
     """
     Run one interleaved measurement, print its lines; return {target: figures}.
 
     Figures: (answered, sent, latency median us, p99 us, CPU us per cycle).
     """
-    segments = list(BLOCK) * blocks
-    segment_s = duration / (len(segments) // 2)
+    segments = [target for target in BLOCK if target in targets] * blocks
+    segment_s = duration / (len(segments) // len(targets))
     log_dir = Path(os.environ.get('TMPDIR', '/tmp'))
     print(f'{rate:g} Hz joint_states, {imu_rate or rate:g} Hz IMU, {odom_rate:g} Hz odometry, '
           '4 wheels, '
@@ -238,7 +242,9 @@ def report(rate: float, odom_rate: float, imu_rate: Optional[float], duration: f
         print(f'{target:8s}: {r["answered"]} of {r["sent"]} cycles answered by all 4 wheels; '
               f'latency median {rows[target][2]:.0f} us, p99 {rows[target][3]:.0f} us; CPU '
               f'{rows[target][4]:.0f} us per cycle ({r["cpu_s"]:.2f} s)')
-    for target in ESTIMATED:
+    for target in ESTIMATED if 'node' in rows else ():
+        if target not in rows:
+            continue
         ratios = ratios_to_node(rows, target)
         print(f'{target} / node: latency median x{ratios[0]:.2f}, p99 x{ratios[1]:.2f}, '
               f'CPU per cycle x{ratios[2]:.2f}', flush=True)
@@ -269,6 +275,9 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     parser.add_argument('--blocks', type=int, default=3,
                         help='blocks of 6 segments (pipeline, pair, node, node, pair, '
                         'pipeline); default 3')
+    parser.add_argument('--targets', default=','.join(NAMESPACES),
+                        help='comma-separated subset of pipeline,pair,node (default all); '
+                        'e.g. pipeline alone for a long loss count')
     parser.add_argument('--estimator-param', action='append', default=[], metavar='NAME:=VALUE',
                         help='an estimator parameter (repeatable), e.g. imu.x:=0.8')
     parser.add_argument('--segments', nargs='*', help=argparse.SUPPRESS)
@@ -280,8 +289,13 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
         return run_publisher(args.rate, args.odom_rate, args.imu_rate, args.segments,
                              args.segment_duration)
     if not args.sweep:
+        targets = [t for t in args.targets.split(',') if t]
+        unknown = sorted(set(targets) - set(NAMESPACES))
+        if unknown or not targets:
+            parser.error(f'--targets: {", ".join(unknown) or "none"}: choose from '
+                         f'{", ".join(NAMESPACES)}')
         report(args.rate, args.odom_rate or args.rate, args.imu_rate, args.duration,
-               args.blocks, args.estimator_param)
+               args.blocks, args.estimator_param, targets)
         return 0
     table = []
     for rate in (100.0, 500.0, 1000.0):
