@@ -251,6 +251,25 @@ def test_live_alignment_waits_then_holds():
     assert ready.odom_outcome == INTERPOLATED and ready.odom.tolist() == [2.0 + 3.0 * 2 / 3]
 
 
+@pytest.mark.parametrize('causal', [False, True])
+def test_one_stamp_alignment_gives_the_bits_of_the_array_rule(causal):
+    # SampleBuffer.at writes align's rule out for one stamp: every outcome, same bits.
+    rng = np.random.default_rng(11)
+    # Within the second a live buffer keeps (KEEP_NS).
+    stamps = np.unique(rng.integers(0, 900, 200)) * MS + rng.integers(0, MS, 1)
+    values = rng.normal(scale=1e3, size=(len(stamps), 5))
+    buffer = SampleBuffer(7 * MS, 5, causal=causal)
+    for stamp, row in zip(stamps, values):
+        buffer.add(int(stamp), tuple(float(v) for v in row))
+    query = np.concatenate([stamps[::7], rng.integers(-20, 920, 400) * MS + 123])
+    expected, outcomes = align(query, stamps, values, 7 * MS, causal=causal)
+    assert set(outcomes.tolist()) == ({EXACT, HELD, STALE} if causal else
+                                      {EXACT, INTERPOLATED, HELD, STALE})
+    for stamp, want, outcome in zip(query, expected, outcomes):
+        got, how = buffer.at(int(stamp))
+        assert how == outcome and np.array_equal(got, want, equal_nan=True), stamp
+
+
 def test_causal_alignment_uses_no_later_sample_and_is_not_waited_for():
     stamps = np.array([100, 120, 140, 300]) * MS
     values = np.array([[0.0], [2.0], [4.0], [6.0]])

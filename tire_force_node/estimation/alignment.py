@@ -135,16 +135,27 @@ class SampleBuffer:
         del self._rows[keep:]
 
     def at(self, stamp_ns: int) -> Tuple[np.ndarray, int]:
-        """Return (values, outcome) at ``stamp_ns`` with :func:`align` on its neighbours."""
-        index = bisect.bisect_left(self._stamps, stamp_ns)
-        window = slice(max(index - 1, 0), index + 1)
-        stamps = self._stamps[window]
-        rows = self._rows[window]
-        values, outcome = align(np.array([stamp_ns], dtype=np.int64),
-                                np.array(stamps, dtype=np.int64),
-                                np.array(rows, dtype=float).reshape(len(stamps), self.width),
-                                self.timeout_ns, self.causal)
-        return values[0], int(outcome[0])
+        """
+        Return (values, outcome) at ``stamp_ns`` by :func:`align`'s rule, on its neighbours.
+
+        The rule written out for one stamp (numpy's per-call cost is most of a live cycle's
+        alignment): the same operations in the same float64 order, so the same bits
+        (asserted against :func:`align` in the tests).
+        """
+        stamps, rows, timeout = self._stamps, self._rows, self.timeout_ns
+        index = bisect.bisect_left(stamps, stamp_ns)
+        if index < len(stamps) and stamps[index] == stamp_ns:
+            return np.array(rows[index], dtype=float), EXACT
+        has_before = index > 0 and stamp_ns - stamps[index - 1] <= timeout
+        if has_before and not self.causal and index < len(stamps) \
+                and stamps[index] - stamp_ns <= timeout:
+            before, after = stamps[index - 1], stamps[index]
+            weight = float(stamp_ns - before) / float(after - before)
+            return np.array([low + weight * (high - low) for low, high in
+                             zip(rows[index - 1], rows[index])], dtype=float), INTERPOLATED
+        if has_before:
+            return np.array(rows[index - 1], dtype=float), HELD
+        return np.full(self.width, np.nan), STALE
 
 
 Payload = TypeVar('Payload')
