@@ -56,10 +56,13 @@ from sensor_msgs.msg import Imu, JointState
 from tire_force_node.common.share import executable
 
 WHEELS = ('front_left', 'front_right', 'rear_left', 'rear_right')
-NAMESPACES = {'pipeline': '/bench/pipeline', 'pair': '/bench/pair', 'node': '/bench/node'}
+NAMESPACES = {'pipeline': '/bench/pipeline', 'pair': '/bench/pair', 'node': '/bench/node',
+              'baseline': '/bench/baseline'}
+#: The targets run unless --targets says otherwise ('baseline' needs --baseline).
+DEFAULT_TARGETS = ('pipeline', 'pair', 'node')
 #: The targets fed the estimator's inputs.
-ESTIMATED = ('pipeline', 'pair')
-BLOCK = ('pipeline', 'pair', 'node', 'node', 'pair', 'pipeline')
+ESTIMATED = ('pipeline', 'pair', 'baseline')
+BLOCK = ('pipeline', 'pair', 'baseline', 'node', 'node', 'baseline', 'pair', 'pipeline')
 RELIABLE = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE)
 CLOCK_TICKS = os.sysconf('SC_CLK_TCK')
 JOINTS = [f'{w}_wheel_joint' for w in WHEELS] + [
@@ -129,14 +132,21 @@ def run_publisher(rate: float, odom_rate: float, imu_rate: Optional[float],
     return 0
 
 
-def start_targets(log_dir: Path, targets: Sequence[str], estimator_params: Sequence[str] = ()
-                  ) -> Dict[str, List[subprocess.Popen]]:
-    """Start the pair and the lone force node (the node's defaults, demo-car estimator)."""
+def start_targets(log_dir: Path, targets: Sequence[str], estimator_params: Sequence[str] = (),
+                  baseline: Optional[Path] = None) -> Dict[str, List[subprocess.Popen]]:
+    """Start the targets (the force node's defaults, the demo-car estimator)."""
     extra = [arg for param in estimator_params for arg in ('-p', param)]
 
     def start(name: str, namespace: str) -> subprocess.Popen:
-        command = [str(executable(name)), '--ros-args', '-r', f'__ns:={namespace}',
-                   '--log-level', 'error']
+        if namespace == NAMESPACES['baseline']:
+            # The baseline tree's code with this venv's rclpy: its node modules' main().
+            module = {'tire_slip_estimator': 'tire_force_node.node.slip_estimator',
+                      'tire_force_node': 'tire_force_node.node'}[name]
+            program = [sys.executable, '-c', f'import sys; sys.path.insert(0, {str(baseline)!r}); '
+                       f'from {module} import main; sys.exit(main())']
+        else:
+            program = [str(executable(name))]
+        command = program + ['--ros-args', '-r', f'__ns:={namespace}', '--log-level', 'error']
         if name == 'tire_force_node':
             command += ['-p', 'output_depth:=1000']
         else:  # the estimator's parameters, alone or in the pipeline
@@ -146,16 +156,18 @@ def start_targets(log_dir: Path, targets: Sequence[str], estimator_params: Seque
     commands = {'pipeline': [('tire_force_pipeline', NAMESPACES['pipeline'])],
                 'pair': [('tire_slip_estimator', NAMESPACES['pair']),
                          ('tire_force_node', NAMESPACES['pair'])],
-                'node': [('tire_force_node', NAMESPACES['node'])]}
+                'node': [('tire_force_node', NAMESPACES['node'])],
+                'baseline': [('tire_slip_estimator', NAMESPACES['baseline']),
+                             ('tire_force_node', NAMESPACES['baseline'])]}
     return {target: [start(*command) for command in commands[target]] for target in targets}
 
 
 def measure(rate: float, odom_rate: float, segments: Sequence[str], segment_s: float,
             log_dir: Path, estimator_params: Sequence[str] = (),
-            imu_rate: Optional[float] = None) -> dict:
+            imu_rate: Optional[float] = None, baseline: Optional[Path] = None) -> dict:
     """Run the segments; return per target: cycles sent, answered, CPU s, latencies ns."""
     chosen = [target for target in NAMESPACES if target in segments]
-    targets = start_targets(log_dir, chosen, estimator_params)
+    targets = start_targets(log_dir, chosen, estimator_params, baseline)
     rclpy.init(args=[])  # not this command line: its NAME:=VALUE would read as remaps
     listener = Node('bench_pair_listener')
     executor = SingleThreadedExecutor()
@@ -168,7 +180,7 @@ def measure(rate: float, odom_rate: float, segments: Sequence[str], segment_s: f
     subscriptions = [listener.create_subscription(
         WrenchStamped, f'{ns}/{w}/force', lambda msg, t=target: record(t, msg), RELIABLE)
         for target, ns in NAMESPACES.items() if target in chosen for w in WHEELS]
-    result = {t: {'sent': 0, 'cpu_s': 0.0} for t in chosen}
+    result = {t: {'sent': 0, 'cpu_s': 0.0, 'estimator_cpu_s': 0.0} for t in chosen}
     publisher = subprocess.Popen(
         [sys.executable, __file__, 'publish', '--rate', str(rate), '--odom-rate',
          str(odom_rate), '--segment-duration', str(segment_s), '--segments', *segments]
@@ -188,10 +200,11 @@ def measure(rate: float, odom_rate: float, segments: Sequence[str], segment_s: f
                 target = segments[int(words[1])]
                 pids = [p.pid for p in targets[target]]
                 if words[0] == 'start':
-                    cpu_at[target] = sum(cpu_seconds(pid) for pid in pids)
+                    cpu_at[target] = [cpu_seconds(pid) for pid in pids]
                 else:
-                    result[target]['cpu_s'] += sum(cpu_seconds(p) for p in pids) - \
-                        cpu_at[target]
+                    spent = [cpu_seconds(p) - at for p, at in zip(pids, cpu_at[target])]
+                    result[target]['cpu_s'] += sum(spent)
+                    result[target]['estimator_cpu_s'] += spent[0]  # the estimator's process
                     result[target]['sent'] += int(words[2])
                     done += 1
     finally:
@@ -217,7 +230,8 @@ def percentile(values: Sequence[int], fraction: float) -> float:
 
 def report(rate: float, odom_rate: float, imu_rate: Optional[float], duration: float,
            blocks: int, estimator_params: Sequence[str],
-           targets: Sequence[str] = tuple(NAMESPACES)) -> Dict[str, tuple]:
+           targets: Sequence[str] = DEFAULT_TARGETS,
+           baseline: Optional[Path] = None) -> Dict[str, tuple]:
     """
     Run one interleaved measurement, print its lines; return {target: figures}.
 
@@ -232,7 +246,7 @@ def report(rate: float, odom_rate: float, imu_rate: Optional[float], duration: f
           f'(domain {os.environ["ROS_DOMAIN_ID"]}, load average {os.getloadavg()[0]:.2f})',
           flush=True)
     result = measure(rate, odom_rate, segments, segment_s, log_dir, estimator_params,
-                     imu_rate)
+                     imu_rate, baseline)
     rows = {}
     for target, r in result.items():
         latency = r['latency_ns']
@@ -248,6 +262,14 @@ def report(rate: float, odom_rate: float, imu_rate: Optional[float], duration: f
         ratios = ratios_to_node(rows, target)
         print(f'{target} / node: latency median x{ratios[0]:.2f}, p99 x{ratios[1]:.2f}, '
               f'CPU per cycle x{ratios[2]:.2f}', flush=True)
+    if 'baseline' in result and 'pair' in result:
+        # Issue 20's figure: the estimator process's CPU per cycle against the baseline's.
+        per_cycle = {t: result[t]['estimator_cpu_s'] / max(result[t]['sent'], 1) * 1e6
+                     for t in ('pair', 'baseline')}
+        print(f'estimator process: {per_cycle["pair"]:.0f} us per cycle, baseline '
+              f'{per_cycle["baseline"]:.0f} us: x{per_cycle["pair"] / per_cycle["baseline"]:.2f};'
+              f' pair / baseline pair CPU per cycle x{rows["pair"][4] / rows["baseline"][4]:.2f}',
+              flush=True)
     return rows
 
 
@@ -275,9 +297,14 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     parser.add_argument('--blocks', type=int, default=3,
                         help='blocks of 6 segments (pipeline, pair, node, node, pair, '
                         'pipeline); default 3')
-    parser.add_argument('--targets', default=','.join(NAMESPACES),
-                        help='comma-separated subset of pipeline,pair,node (default all); '
-                        'e.g. pipeline alone for a long loss count')
+    parser.add_argument('--targets',
+                        help='comma-separated subset of pipeline,pair,node,baseline (default '
+                        'pipeline,pair,node, and baseline with --baseline); e.g. pipeline '
+                        'alone for a long loss count')
+    parser.add_argument('--baseline', type=Path, metavar='DIR',
+                        help="a checkout's root (e.g. `git worktree add /tmp/base dcd18a1`): "
+                        'its estimator and force node run as the target baseline, with this '
+                        "venv's rclpy")
     parser.add_argument('--estimator-param', action='append', default=[], metavar='NAME:=VALUE',
                         help='an estimator parameter (repeatable), e.g. imu.x:=0.8')
     parser.add_argument('--segments', nargs='*', help=argparse.SUPPRESS)
@@ -289,19 +316,20 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
         return run_publisher(args.rate, args.odom_rate, args.imu_rate, args.segments,
                              args.segment_duration)
     if not args.sweep:
-        targets = [t for t in args.targets.split(',') if t]
+        targets = ([t for t in args.targets.split(',') if t] if args.targets else
+                   list(DEFAULT_TARGETS) + (['baseline'] if args.baseline else []))
         unknown = sorted(set(targets) - set(NAMESPACES))
-        if unknown or not targets:
-            parser.error(f'--targets: {", ".join(unknown) or "none"}: choose from '
-                         f'{", ".join(NAMESPACES)}')
+        if unknown or not targets or ('baseline' in targets) != bool(args.baseline):
+            parser.error(f'--targets {",".join(targets)}: choose from {", ".join(NAMESPACES)};'
+                         ' baseline with --baseline DIR, and only then')
         report(args.rate, args.odom_rate or args.rate, args.imu_rate, args.duration,
-               args.blocks, args.estimator_param, targets)
+               args.blocks, args.estimator_param, targets, args.baseline)
         return 0
     table = []
     for rate in (100.0, 500.0, 1000.0):
         for odom_rate in (50.0, rate):
             rows = report(rate, odom_rate, None, args.duration, args.blocks,
-                          args.estimator_param)
+                          args.estimator_param, DEFAULT_TARGETS)
             table.append((rate, odom_rate, rows))
     print('\n| joint_states / odometry [Hz] | target | answered | latency median [ms] '
           '| p99 [ms] | CPU per cycle [ms] | / node: median, p99, CPU |')
