@@ -394,3 +394,35 @@ def test_a_looped_bag_restarts_the_estimate_and_lost_joints_are_counted(system, 
     for key, values in expected.items():
         got = [live_values(msg, key[1]) for msg in feeder.outputs[key]]
         assert got == [v for v in values if v[0] not in lost], key
+
+
+def test_a_looped_bag_restarts_the_stateful_steps_too(system, tmp_path):
+    # The lever arm's w', the attitude filter and the observer step by the time since the
+    # message before: after a jump back that is negative, so unless they start afresh they
+    # stand still (a step of dt <= 0 changes nothing) until the new time passes the old.
+    # The loop must be answered as tire_force_estimate answers a bag of the loop alone.
+    node, feeder, probe = system
+    result = probe.set_atomically(
+        imu__x=0.5, imu__z=0.3, attitude_source='filter', lateral_velocity_source='observer',
+        vehicle__front_cornering_stiffness=90000.0, vehicle__rear_cornering_stiffness=80000.0)
+    assert result.successful, result.reason
+    try:
+        start = next_start()
+        feeder.send(node, drive.drive_messages(duration=0.5, start_ns=start + 5 * NS))
+        assert spin_until(feeder.executor, lambda: feeder.count() >= 4 * 50, 20.0)
+        spin_for(feeder.executor, 0.2)  # the last one waits max_wait for odometry after it
+        jumps = node.counters.time_jumps
+        feeder.clear()
+        again = drive.drive_messages(duration=1.0, start_ns=start)
+        feeder.send(node, again)
+        assert spin_until(feeder.executor, lambda: feeder.count() >= 4 * 100, 20.0)
+        spin_for(feeder.executor, 0.1)
+        assert node.counters.time_jumps == jumps + 1
+        expected = offline_outputs(tmp_path, again, node.config)
+        for key, values in expected.items():
+            assert [live_values(msg, key[1]) for msg in feeder.outputs[key]] == values, key
+    finally:
+        result = probe.set_atomically(
+            imu__x=0.0, imu__z=0.0, attitude_source='auto', lateral_velocity_source='odom',
+            vehicle__front_cornering_stiffness=0.0, vehicle__rear_cornering_stiffness=0.0)
+        assert result.successful, result.reason

@@ -272,6 +272,9 @@ class SlipEstimator(Node):
         if self._joint_stamps.see(stamp):
             dropped = self._aligner.forget_after(stamp)
             self._steering.clear()
+            # Its steps of state (w', attitude filter, observer) start afresh: stepped by a
+            # negative time they would stand still until the new time passed the old.
+            self._motion = BodyMotion(self._motion.config)
             self._problem('time_jumps', f'joint_states at {_stamp_text(stamp)} is older than '
                           'the one before: time jumped back; inputs of the old time dropped '
                           f'({dropped} waiting joint_states)')
