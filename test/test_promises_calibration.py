@@ -87,3 +87,39 @@ def test_the_pose_velocity_is_the_pose_derivative_in_the_body_frame():
     vx, vy = body_velocity_of_pose(time, x, y, angle + 0.1)
     assert vx[1:-1] == pytest.approx(10.0 * math.cos(0.1), abs=1e-4)
     assert vy[1:-1] == pytest.approx(-10.0 * math.sin(0.1), abs=1e-4)
+
+
+def test_a_joint_backwards_but_for_a_few_noisy_samples_is_still_found():
+    # Backwards in 95 % of the moving samples (a sign error, the rest noise about 0): wrong,
+    # with its fix; backwards in half of them (noise about 0 alone): no finding.
+    from tire_force_node.calibration import conventions
+    from tire_force_node.calibration.results import OK, WRONG
+    drive = synthetic()
+    moving = np.flatnonzero(drive.twist[:, 0] > segments.MOVING_SPEED)
+    for share, state in ((0.95, WRONG), (0.5, OK)):
+        velocity = drive.joint_velocity.copy()
+        flipped = moving[:int(round(share * moving.size))]
+        velocity[flipped, 2] *= -1.0
+        (found,) = [f for f in conventions.wheels_backwards(
+            replace(drive, joint_velocity=velocity), CAR) if f.check == 'rear_left joint direction']
+        assert found.state == state, (share, found.evidence)
+        assert found.evidence.startswith(f'{share:.0%} of {moving.size} samples moving')
+
+
+def test_an_effort_that_does_not_follow_a_x_leaves_its_sign_with_the_reason():
+    # The docstring: decided where |correlation| > 0.2. An effort of noise alone (|corr|
+    # about 0.0x over 2000 samples) says nothing of its sign; one that follows a_x does.
+    from tire_force_node.calibration import estimators
+    drive = synthetic(seconds=60.0, swing=2.0)
+    rng = np.random.default_rng(5)
+    noise = rng.normal(0.0, 100.0, len(drive))
+    accel = segments.longitudinal_acceleration(drive)
+    effort = np.column_stack([noise, noise, -300.0 * accel + noise, noise + 0.0])
+    values = {v.name: v for v in estimators.effort_sign(
+        replace(drive, effort=effort, measured={**drive.measured, 'effort': True}), CAR, {})}
+    for wheel in ('front_left', 'front_right', 'rear_right'):
+        found = values[f'{wheel}.effort_sign']
+        assert not found.determined and found.after == 1, wheel
+        assert found.reason.startswith('the effort does not follow a_x (correlation'), wheel
+    found = values['rear_left.effort_sign']
+    assert found.determined and (found.before, found.after) == (1, -1)
