@@ -123,3 +123,25 @@ def test_an_effort_that_does_not_follow_a_x_leaves_its_sign_with_the_reason():
         assert found.reason.startswith('the effort does not follow a_x (correlation'), wheel
     found = values['rear_left.effort_sign']
     assert found.determined and (found.before, found.after) == (1, -1)
+
+
+def test_the_steering_offset_is_found_with_the_scale_found_in_the_turns():
+    # The joints read half the road-wheel angle, 4 mrad short: road = 2 (position + 0.004).
+    # The scale comes from the turns (2.0); the offset on the straights must use it: 2 *
+    # 0.004 = 8 mrad (with the file's scale 1 it would read 4 mrad).
+    from tire_force_node.calibration import estimators
+    drive = synthetic(swing=4.0)
+    values = {v.name: v for v in estimators.steering(
+        replace(drive, steering=0.5 * drive.steering - 0.004), CAR)}
+    for wheel in ('front_left', 'front_right'):
+        scale, offset = values[f'{wheel}.steering_scale'], values[f'{wheel}.steering_offset']
+        assert scale.determined and abs(scale.after - 2.0) <= max(scale.uncertainty, 2e-3)
+        assert offset.determined and offset.after == pytest.approx(0.008, abs=2e-4), wheel
+        assert offset.residual_after == pytest.approx(0.0, abs=2e-4)
+
+
+def test_the_robust_median_is_a_median_of_the_finite_values():
+    from tire_force_node.calibration.robust import median
+    assert median(np.array([1.0, 2.0, 3.0, 100.0, np.nan, np.inf])) == 2.5
+    assert median(np.array([-0.01, 0.0, 0.02, 5.0, -7.0])) == 0.0
+    assert math.isnan(median(np.array([np.nan])))
