@@ -47,7 +47,8 @@ def test_an_interval_over_one_and_a_half_periods_counts_the_messages_between(int
 def test_a_repeated_or_unstamped_message_is_no_interval():
     gaps = watch([10, 10, 10, 10])
     last = gaps.previous_ns
-    assert not gaps.see(last) and not gaps.see(0)
+    # Repeated twice (a publisher re-sending, a clock that stalls) and one unstamped.
+    assert not gaps.see(last) and not gaps.see(last) and not gaps.see(0)
     assert gaps.period_ns() == 10 * MS and gaps.missed == 0
     assert not gaps.see(last + 20 * MS) and gaps.missed == 1
 
