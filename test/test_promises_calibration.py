@@ -101,7 +101,8 @@ def test_a_joint_backwards_but_for_a_few_noisy_samples_is_still_found():
         flipped = moving[:int(round(share * moving.size))]
         velocity[flipped, 2] *= -1.0
         (found,) = [f for f in conventions.wheels_backwards(
-            replace(drive, joint_velocity=velocity), CAR) if f.check == 'rear_left joint direction']
+            replace(drive, joint_velocity=velocity), CAR)
+            if f.check == 'rear_left joint direction']
         assert found.state == state, (share, found.evidence)
         assert found.evidence.startswith(f'{share:.0%} of {moving.size} samples moving')
 

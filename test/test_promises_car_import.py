@@ -93,8 +93,8 @@ def test_each_unit_is_its_definition_and_an_angular_wheel_speed_is_the_joint_vel
     q = pose.orientation  # yaw 30 deg about z
     assert (q.z, q.w) == pytest.approx((math.sin(math.pi / 12), math.cos(math.pi / 12)),
                                        rel=1e-12)
-    assert [stamp(m) for m in msgs['/joint_states']] == [int(EPOCH) * NS,
-                                                        int(EPOCH) * NS + NS // 2]
+    start = int(EPOCH) * NS
+    assert [stamp(m) for m in msgs['/joint_states']] == [start, start + NS // 2]
 
 
 @pytest.fixture
