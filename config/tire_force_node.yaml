@@ -13,7 +13,7 @@
     #   W/force and the parameter W.frame_id
     wheels: [front_left, front_right, rear_left, rear_right]
     # Tire model published on W/force, changeable at runtime; allowed: one of magic_formula,
-    #   dugoff, modified_dugoff, mf61, mf52
+    #   dugoff, modified_dugoff, mf61, mf52, linear
     model: magic_formula
     # Also publish W/force/<model> for every model, for side-by-side comparison
     publish_all_models: false
@@ -338,3 +338,11 @@
       # mf52: Scaling factor LMUV (speed decay of friction) of [SCALING_COEFFICIENTS]; -1 takes the
       #   file's value; unit: dimensionless; allowed: [0, 100] or -1
       LMUV: -1.0
+    linear:
+      # linear: Cornering stiffness C_alpha: -dFy/dalpha, N/rad; unit: N/rad; allowed: (0, 1e+09]
+      cornering_stiffness: 26000.0
+      # linear: Lateral force F0 at zero slip angle (wheel frame y), N; unit: N; allowed: [-1e+09,
+      #   1e+09]
+      lateral_offset: 0.0
+      # linear: Slip stiffness C_kappa: dFx/dkappa, N; unit: N; allowed: (0, 1e+09]
+      longitudinal_stiffness: 80000.0

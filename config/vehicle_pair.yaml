@@ -98,6 +98,10 @@ tire_slip_estimator:
     #   from lateral acceleration, yaw rate, speed, steering and the cornering stiffnesses (for an
     #   odometry without lateral velocity); allowed: one of odom, observer
     lateral_velocity_source: odom
+    # Where the lateral specific force comes from: the IMU's, or odom: r v_x (loads) and r v_x +
+    #   v_y' (observed forces) of the odometry at the CG, for a log without lateral acceleration (a
+    #   road bank is then not in it); allowed: one of imu, odom
+    lateral_acceleration_source: imu
     # Time constant of the observer's pull towards the tyre model's lateral velocity (its
     #   integration of the lateral acceleration carries it in between); unit: s; allowed: (0, 60]
     observer.time_constant: 0.3
@@ -283,7 +287,7 @@ tire_force_node:
     #   W/force and the parameter W.frame_id
     wheels: [front_left, front_right, rear_left, rear_right]
     # Tire model published on W/force, changeable at runtime; allowed: one of magic_formula,
-    #   dugoff, modified_dugoff, mf61, mf52
+    #   dugoff, modified_dugoff, mf61, mf52, linear
     model: magic_formula
     # Also publish W/force/<model> for every model, for side-by-side comparison
     publish_all_models: false
@@ -597,3 +601,10 @@ tire_force_node:
     # mf52: Scaling factor LMUV (speed decay of friction) of [SCALING_COEFFICIENTS]; -1 takes the
     #   file's value; unit: dimensionless; allowed: [0, 100] or -1
     mf52.LMUV: -1.0
+    # linear: Cornering stiffness C_alpha: -dFy/dalpha, N/rad; unit: N/rad; allowed: (0, 1e+09]
+    linear.cornering_stiffness: 26000.0
+    # linear: Lateral force F0 at zero slip angle (wheel frame y), N; unit: N; allowed: [-1e+09,
+    #   1e+09]
+    linear.lateral_offset: 0.0
+    # linear: Slip stiffness C_kappa: dFx/dkappa, N; unit: N; allowed: (0, 1e+09]
+    linear.longitudinal_stiffness: 80000.0

@@ -81,7 +81,10 @@ def test_linear_region_is_the_per_sample_search_on_a_drive(tmp_path, name):
                                      samples.camber)
         expected = brute_force_mask(model, forces, samples)
         assert np.array_equal(mask, expected)
-        assert 0 < np.count_nonzero(mask) < mask.size
+        if name == 'linear':  # no peak inside the searched slips: all of it is linear
+            assert np.count_nonzero(mask) == mask.size
+        else:
+            assert 0 < np.count_nonzero(mask) < mask.size
 
 
 def test_samples_on_the_line_are_decided_by_the_searched_peak():

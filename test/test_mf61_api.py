@@ -10,7 +10,7 @@ from tire_force_node.models.tir_model import shipped_tir_files
 
 
 def test_registered_as_the_fourth_model():
-    assert MODEL_NAMES == ('magic_formula', 'dugoff', 'modified_dugoff', 'mf61', 'mf52')
+    assert MODEL_NAMES == ('magic_formula', 'dugoff', 'modified_dugoff', 'mf61', 'mf52', 'linear')
     assert MODEL_CLASSES['mf61'] is MF61 and issubclass(MF61, TireModel)
     parameters = make_model('mf61').parameters
     scaling = set(MF61.scaling_names())

@@ -18,7 +18,7 @@ from tire_force_node.models import make_model, MAX_SLIP_ANGLE, MODEL_CLASSES, MO
 #: Models evaluated from a .tir file.
 TIR_MODELS = [name for name in MODEL_NAMES if name.startswith('mf')]
 #: Models whose aligning torque is not identically zero.
-WITH_MZ = [name for name in MODEL_NAMES if name not in ('dugoff', 'modified_dugoff')]
+WITH_MZ = [name for name in MODEL_NAMES if name not in ('dugoff', 'modified_dugoff', 'linear')]
 
 
 # --- the sign table --------------------------------------------------------------------
@@ -49,8 +49,8 @@ def test_positive_slip_angle_gives_positive_mz_at_small_angles(name):
         assert model.forces(0.0, -alpha, 4000.0).mz < 0.0, alpha
 
 
-@pytest.mark.parametrize('name', ['dugoff', 'modified_dugoff'])
-def test_dugoff_models_have_no_aligning_torque(name):
+@pytest.mark.parametrize('name', ['dugoff', 'modified_dugoff', 'linear'])
+def test_dugoff_and_linear_models_have_no_aligning_torque(name):
     mz = make_model(name).forces(np.linspace(-1, 1, 9)[:, None], np.linspace(-1, 1, 7),
                                  4000.0).mz
     np.testing.assert_array_equal(mz, 0.0)
@@ -113,7 +113,7 @@ def test_the_speed_magnitude_is_used(name):
         np.testing.assert_array_equal(model.forces(-0.3, 0.1, 4000.0, speed=-speed),
                                       model.forces(-0.3, 0.1, 4000.0, speed=speed))
     # ... and the speed matters for the Dugoff friction and mf61's low speed: not ignored.
-    if name != 'magic_formula':
+    if name not in ('magic_formula', 'linear'):
         assert model.forces(-0.3, 0.1, 4000.0, speed=0.5).fx != \
             model.forces(-0.3, 0.1, 4000.0, speed=25.0).fx
 

@@ -13,7 +13,9 @@ From the aligned IMU and odometry rows (:mod:`tire_force_node.messages.vehicle`)
    (REP 145), else the odometry pose's; ``odom`` the pose's; ``filter`` the attitude filter
    (:class:`~tire_force_node.estimation.attitude.AttitudeFilter`); ``none`` level;
 3. the specific force levelled into the heading frame and the yaw rate about the vertical
-   (:mod:`~tire_force_node.estimation.attitude`), or the odometry's yaw rate;
+   (:mod:`~tire_force_node.estimation.attitude`), or the odometry's yaw rate; with
+   ``lateral_acceleration_source`` ``odom`` (a log without a lateral accelerometer) its y
+   is r v_x (the observed forces add v_y', :mod:`~tire_force_node.estimation.observed_forces`);
 4. the lateral velocity of the reference point: the odometry's, or the observer's
    (:mod:`~tire_force_node.estimation.sideslip`), v_y,ref = v_y,CG - r reference_to_cg.
 
@@ -133,6 +135,9 @@ class BodyMotion:
             levelled = level(force, roll, pitch)
             body_yaw_rate = vertical_rate(rates, roll, pitch)
         yaw_rate = body_yaw_rate if values['yaw_rate_source'] == 'imu' else odom[:, YAW_RATE]
+        if values['lateral_acceleration_source'] == 'odom':
+            # No lateral accelerometer: the centripetal part r v_x (the CG is on the x axis).
+            levelled = np.column_stack([levelled[:, 0], yaw_rate * vx, levelled[:, 2]])
         if self.observer is None:
             vy = odom_vy
         else:

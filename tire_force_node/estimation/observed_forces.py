@@ -17,6 +17,9 @@ one (wheelbase L = a + b):
   coefficient of its moment); not observed when the wheel is (nearly) stopped, where a
   brake's torque is not the applied one.
 
+Without a lateral accelerometer (``lateral_acceleration_source`` odom) f_y is the
+odometry's ``r v_x + v_y'`` at the CG: exact on a level road, a bank's gravity not in it.
+
 Derivatives and levels come from a least-squares line over ``n`` samples (odd): centred
 (offline, zero lag) or the last ``n`` (live, causal: value and slope at the window's
 middle, a lag of (n - 1)/2 sample periods). Every input is levelled by the same window,
@@ -29,7 +32,7 @@ inputs and the relative errors of the mass, yaw and wheel inertias.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Mapping, NamedTuple, Tuple
+from typing import Mapping, NamedTuple, Optional, Tuple
 
 import numpy as np
 from numpy.lib.stride_tricks import sliding_window_view
@@ -144,7 +147,9 @@ class Motion:
     ``specific_force`` (N, 3) IMU, vehicle frame; ``yaw_rate`` (N,); ``speed`` (N,) the
     vehicle's forward speed (odometry vx) for the drag; ``wheel_speed`` (N, 4) rad/s,
     forward positive; ``effort`` (N, 4) the joints' effort, NaN where absent;
-    ``normal_load`` (N, 4) N.
+    ``normal_load`` (N, 4) N; ``lateral_velocity`` (N,) v_y of the CG, m/s, where the
+    lateral specific force is the odometry's (``lateral_acceleration_source`` odom: the
+    ``specific_force`` y is then r v_x, and v_y' is added here), else None.
     """
 
     time: np.ndarray
@@ -154,6 +159,7 @@ class Motion:
     wheel_speed: np.ndarray
     effort: np.ndarray
     normal_load: np.ndarray
+    lateral_velocity: Optional[np.ndarray] = None
 
 
 @dataclass(frozen=True)
@@ -181,9 +187,13 @@ class ObservedForces:
 def observe(settings: ObserverSettings, motion: Motion, causal: bool) -> ObservedForces:
     """Return the forces observed from ``motion`` (offline: ``causal`` False, zero lag)."""
     s, n = settings, settings.window
+    odometry = motion.lateral_velocity is not None
+    columns = [motion.specific_force[:, :2], motion.speed, motion.yaw_rate]
     body = local_line(motion.time, np.column_stack(
-        [motion.specific_force[:, :2], motion.speed, motion.yaw_rate]), n, causal)
+        columns + ([motion.lateral_velocity] if odometry else [])), n, causal)
     fx, fy, speed = body.level[:, 0], body.level[:, 1], body.level[:, 2]
+    if odometry:  # a_y = r v_x + v_y' at the CG: the slope of its lateral velocity added
+        fy = fy + body.slope[:, 4]
     yaw_acceleration = body.slope[:, 3]
     level_gain = 1.0 / np.sqrt(n)
     length, a = s.wheelbase, s.cg_to_front_axle
@@ -247,8 +257,11 @@ def observe_motion(config: EstimatorConfig, time: np.ndarray, inputs: Inputs,
     The one call of the node (``causal``, its last rows) and the offline tool.
     """
     settings = settings_from(config.values, config.wheels, config.radius)
+    odometry = config['lateral_acceleration_source'] == 'odom'
     motion = Motion(time=np.asarray(time, float), specific_force=inputs.specific_force,
                     yaw_rate=inputs.yaw_rate, speed=inputs.vx,
                     wheel_speed=inputs.joint_velocity * config.joint_sign,
-                    effort=effort, normal_load=normal_load)
+                    effort=effort, normal_load=normal_load,
+                    lateral_velocity=inputs.vy + inputs.yaw_rate
+                    * config['vehicle.reference_to_cg'] if odometry else None)
     return observe(settings, motion, causal)

@@ -42,6 +42,7 @@ YAW_RATE_SOURCES = ('imu', 'odom')
 #: Where roll and pitch come from (docs/estimation.md, "Levelling").
 ATTITUDE_SOURCES = ('auto', 'odom', 'filter', 'none')
 LATERAL_VELOCITY_SOURCES = ('odom', 'observer')
+LATERAL_ACCELERATION_SOURCES = ('imu', 'odom')
 #: How far beyond each axle (in wheelbases) and each side (m) an IMU may sit in the car.
 IMU_OVERHANG = 0.5
 IMU_SIDE_MARGIN = 0.3
@@ -246,6 +247,10 @@ GLOBAL_SPECS: Tuple[Spec, ...] = (
          "from: the odometry's twist.linear.y, or observer: estimated from lateral "
          'acceleration, yaw rate, speed, steering and the cornering stiffnesses (for an '
          'odometry without lateral velocity)', choices=LATERAL_VELOCITY_SOURCES),
+    Spec('lateral_acceleration_source', 'string', 'imu', '', 'Where the lateral specific '
+         "force comes from: the IMU's, or odom: r v_x (loads) and r v_x + v_y' (observed "
+         'forces) of the odometry at the CG, for a log without lateral acceleration (a road '
+         'bank is then not in it)', choices=LATERAL_ACCELERATION_SOURCES),
     Spec('observer.time_constant', 'float', 0.3, 's', "Time constant of the observer's pull "
          "towards the tyre model's lateral velocity (its integration of the lateral "
          'acceleration carries it in between)', minimum=0.0, minimum_open=True,
@@ -474,6 +479,9 @@ def check_observer(checked: Mapping[str, Any]) -> None:
     """Raise ``ValueError`` when the observer is chosen without the stiffnesses it needs."""
     if checked['lateral_velocity_source'] != 'observer':
         return
+    if checked['lateral_acceleration_source'] == 'odom':
+        raise ValueError('lateral_velocity_source: observer integrates the lateral '
+                         'acceleration, which lateral_acceleration_source odom makes of v_y')
     missing = [name for name in ('vehicle.front_cornering_stiffness',
                                  'vehicle.rear_cornering_stiffness') if checked[name] <= 0.0]
     if missing:

@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import argparse
 import contextlib
+import copy
 import os
 from pathlib import Path
 import shutil
@@ -39,7 +40,8 @@ from tire_force_node.estimation.params_file import NODE_NAME as ESTIMATOR_NODE
 from tire_force_node.fitting.bag_source import read_bags
 from tire_force_node.fitting.data import (FitData, FitDataError, read_csv, reference_model,
                                           reference_sweep, SWEEPS)
-from tire_force_node.fitting.observed import ObservedFitData
+from tire_force_node.fitting.holdout import holdout_section
+from tire_force_node.fitting.observed import DEFAULT_MIN_SPEED, ObservedFitData
 from tire_force_node.fitting.observed_bag import read_observed_bags
 from tire_force_node.fitting.observed_report import observed_fit_report, plot_observed
 from tire_force_node.fitting.plot import plot_fit
@@ -131,6 +133,17 @@ def build_parser() -> argparse.ArgumentParser:
                         f'velocity_timeout (default: {comparing.DEFAULT_VELOCITY_TIMEOUT:g}); '
                         "a replayed bag records the node's own, used instead")
     add_window_options(source)
+    source.add_argument('--min-speed', type=finite(0.0, 'm/s'), default=DEFAULT_MIN_SPEED,
+                        metavar='M/S', help=f'{OBSERVED}: leave out the instants with a wheel '
+                        'slower than this (their slip angles are the lateral velocity\'s '
+                        'noise over v_x) (default: %(default)g)')
+    source.add_argument('--score-from', type=finite(0.0, 's'), metavar='SECONDS',
+                        help='bags: also score the fitted model (and its start, the '
+                        '--baseline models) on the samples from this many s after the '
+                        "bag's first one, read as the fit's data: a window the fit has not "
+                        'seen when --until is at or before it')
+    source.add_argument('--score-until', type=finite(0.0, 's', strict=True),
+                        metavar='SECONDS', help='end of the scored window (default: the end)')
     fleet_options(source, 'bags: read at once', 'the fit itself runs here')
     params = parser.add_argument_group('parameters')
     params.add_argument('--start', dest='start_file', metavar='FILE',
@@ -204,7 +217,7 @@ def load_data(args: argparse.Namespace,
         return read_observed_bags(args.bag, config, args.namespace, args.joint_states,
                                   args.speed, args.load_timeout, args.velocity_timeout,
                                   window, args.workers, args.scheduler, failures,
-                                  _progress if len(args.bag) > 1 else None)
+                                  _progress if len(args.bag) > 1 else None, args.min_speed)
     if args.bag:
         return read_bags(args.bag, args.namespace, args.wheels, args.speed,
                          args.load_timeout, args.velocity_timeout, window, args.workers,
@@ -238,6 +251,8 @@ def check_sources(args: argparse.Namespace) -> None:
                        '--weighting load is for per-wheel forces')
     if args.params_file and args.reference != OBSERVED:
         raise FitError(f'--params-file is for --reference {OBSERVED}')
+    if (args.score_from is not None or args.score_until is not None) and not args.bag:
+        raise FitError('--score-from and --score-until score a window of bags: give --bag')
 
 
 def with_settings(model: TireModel, items: Sequence[str], option: str) -> TireModel:
@@ -297,6 +312,10 @@ def run(args: argparse.Namespace, failures: Optional[List[BagFailure]] = None
     else:
         report = fit_report(result, data, load_bands(data.normal_load, args.load_bands),
                             baselines)
+    held_out = held_out_data(args)
+    if held_out is not None:
+        report += '\n' + holdout_section(held_out, scored_models(result, baselines),
+                                         args.load_bands)
     weak = ''.join(f'\nweakly determined, kept at the start value: {name} ({why})'
                    for name, why in result.weak)
     comment = (f'{args.model} fitted by {PROG} to the {data.source}\n'
@@ -316,6 +335,23 @@ def run(args: argparse.Namespace, failures: Optional[List[BagFailure]] = None
             data, models, path, f'{args.model} fitted to the {data.source}')))
     write_all(outputs)
     return result, report
+
+
+def held_out_data(args: argparse.Namespace) -> Optional[FitData]:
+    """Return the data of ``--score-from``/``--score-until`` (None without them)."""
+    if args.score_from is None and args.score_until is None:
+        return None
+    scored = copy.copy(args)
+    scored.start, scored.until = args.score_from or 0.0, args.score_until
+    return load_data(scored)
+
+
+def scored_models(result: FitResult, baselines: Sequence[Tuple[str, TireModel]] = ()
+                  ) -> List[Tuple[str, TireModel]]:
+    """Return the models a fit's report sets side by side: baselines, start, fitted."""
+    name = result.start.NAME
+    return list(baselines) + [(f'{name} (start)', result.start),
+                              (f'{name} (fitted)', result.fitted)]
 
 
 def write_all(outputs: Sequence[Output]) -> None:

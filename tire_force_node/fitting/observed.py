@@ -16,13 +16,16 @@ wheel's Fx (N*4 values), "fy" the two axle forces (then NaN up to N*4).
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Optional, Tuple
 
 import numpy as np
 from tire_force_node.fitting.data import FitDataError
 from tire_force_node.models import TireModel
 
+#: Instants with a wheel slower than this are not fitted by default, m/s: a slip angle is
+#: the lateral velocity's noise over v_x (0.02 m/s at 4 m/s is 5 mrad, a cornering slip).
+DEFAULT_MIN_SPEED = 8.0
 #: Lateral excitation below this RMS of m f_y / (m g) (0.05 g) determines no lateral
 #: tyre parameter: the fit refuses it.
 MIN_LATERAL_EXCITATION = 0.05
@@ -55,6 +58,9 @@ class ObservedFitData:
     label: str = 'observed'
     #: (N, 4) rad; None: zero.
     camber: Optional[np.ndarray] = None
+    #: Whether the model's wheel Fx enters the balance (False where no wheel Fx is
+    #: observed: :func:`without_unobserved_fx`).
+    balance_fx: bool = True
 
     def __len__(self) -> int:
         """Return the number of residual slots (four per instant)."""
@@ -103,7 +109,8 @@ class ObservedFitData:
         """Return the model's (front, rear) single-track axle forces and its wheel Fx."""
         fx, fy, mz = self.wheel_forces(model)
         cos, sin = np.cos(self.steering), np.sin(self.steering)
-        body_x, body_y = cos * fx - sin * fy, sin * fx + cos * fy
+        balance = fx if self.balance_fx else np.zeros_like(fx)
+        body_x, body_y = cos * balance - sin * fy, sin * balance + cos * fy
         moment = (self.x * body_y - self.y * body_x).sum(axis=1) + mz.sum(axis=1)
         lateral = body_y.sum(axis=1)
         a = self.cg_to_front_axle
@@ -127,3 +134,35 @@ def check_excitation(data: ObservedFitData, mass: float) -> None:
                            f'{rms:.0f} N, below {MIN_LATERAL_EXCITATION:g} g = '
                            f'{MIN_LATERAL_EXCITATION * mass * GRAVITY:.0f} N): no lateral '
                            'tyre parameter is determined; drive corners')
+
+
+def rolling_only(data: ObservedFitData, min_speed: float) -> ObservedFitData:
+    """Return ``data`` without the instants where a wheel is slower than ``min_speed``, m/s."""
+    keep = np.all(np.abs(data.wheel_speed) >= min_speed, axis=1)
+    if keep.all():
+        return data
+    instants = ('slip_ratio', 'slip_angle', 'wheel_load', 'wheel_speed', 'steering', 'front',
+                'rear', 'wheel_fx') + (() if data.camber is None else ('camber',))
+    note = (f'{np.count_nonzero(~keep)} instant(s) with a wheel below {min_speed:g} m/s not '
+            'fitted (their slip angles are the lateral velocity\'s noise over v_x)')
+    return replace(data, notes=data.notes + (note,),
+                   **{name: getattr(data, name)[keep] for name in instants})
+
+
+
+def without_unobserved_fx(data: ObservedFitData) -> ObservedFitData:
+    """
+    Return ``data`` whose balance leaves out the model's wheel Fx when none is observed.
+
+    The model's Fx reaches the single-track axle forces only through the yaw moment of its
+    left/right difference and the steering's rotation of the front Fx. Without a wheel
+    torque those are the slip ratios' noise times the slip stiffness (0.006 of a logged
+    wheel speed is 480 N at 80 kN), not the real moments of a free-rolling axle or an open
+    differential, which are small: a fit would tune the slip stiffness to that noise (to
+    0). Left out, the Fx-only parameters have no effect and are not fitted.
+    """
+    if np.isfinite(data.wheel_fx).any():
+        return data
+    note = ("no wheel Fx observed (no wheel torques): the model's Fx is left out of the axle "
+            'balance (its yaw moment and steering rotation would be the slip ratios\' noise)')
+    return replace(data, balance_fx=False, notes=data.notes + (note,))

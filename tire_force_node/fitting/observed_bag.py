@@ -28,7 +28,9 @@ from tire_force_node.estimation.joints import JointReader
 from tire_force_node.estimation.parameters import EstimatorConfig
 from tire_force_node.fitting.bag_source import read_each
 from tire_force_node.fitting.data import FitDataError
-from tire_force_node.fitting.observed import check_excitation, ObservedFitData
+from tire_force_node.fitting.observed import (check_excitation, DEFAULT_MIN_SPEED,
+                                              ObservedFitData, rolling_only,
+                                              without_unobserved_fx)
 from tire_force_node.messages import conversion, vehicle
 
 #: What the topics of one instant give, per column of :class:`ObservedFitData`.
@@ -133,7 +135,8 @@ def read_observed_bags(paths: Sequence[str], config: EstimatorConfig, namespace:
                        window: Optional[Window] = None, workers: int = 1,
                        scheduler: Optional[str] = None,
                        failures: Optional[List[BagFailure]] = None,
-                       progress: Optional[Progress] = None) -> ObservedFitData:
+                       progress: Optional[Progress] = None,
+                       min_speed: float = DEFAULT_MIN_SPEED) -> ObservedFitData:
     """
     Return the observed-force fit data of the estimated bags, all bags together.
 
@@ -141,7 +144,8 @@ def read_observed_bags(paths: Sequence[str], config: EstimatorConfig, namespace:
     :func:`tire_force_node.fitting.bag_source.read_bags`. Raises ``FitDataError`` (one
     line) for a bag without the axle forces (no yaw inertia), without instants, or for
     data without lateral excitation (:func:`check_excitation`); a bag that cannot be read
-    goes to ``failures`` when that is a list, as there.
+    goes to ``failures`` when that is a list, as there. Instants with a wheel slower than
+    ``min_speed`` (m/s) are left out (:func:`rolling_only`).
     """
     if len(config.wheels) != 4:
         raise FitDataError(f'--reference observed needs the four wheels of a car, the params '
@@ -175,5 +179,9 @@ def read_observed_bags(paths: Sequence[str], config: EstimatorConfig, namespace:
         y=np.asarray(config.y), cg_to_front_axle=float(config['vehicle.cg_to_front_axle']),
         wheelbase=float(config['vehicle.wheelbase']), front=joined('front'),
         rear=joined('rear'), wheel_fx=joined('wheel_fx'), notes=tuple(notes))
+    data = without_unobserved_fx(rolling_only(data, min_speed))
+    if not len(data.front):
+        raise FitDataError(f'{", ".join(used)}: no instant with every wheel at {min_speed:g} '
+                           'm/s or faster (--min-speed)')
     check_excitation(data, float(config.mass))
     return data

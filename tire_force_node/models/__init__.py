@@ -14,12 +14,13 @@ from typing import Any, Dict, Type
 from tire_force_node.models.base import (ForceResult, MAX_SLIP_ANGLE, MIN_SLIP_RATIO,
                                          Parameter, TireModel)
 from tire_force_node.models.dugoff import Dugoff, ModifiedDugoff
+from tire_force_node.models.linear import Linear
 from tire_force_node.models.magic_formula import MagicFormula
 from tire_force_node.models.mf52 import MF52
 from tire_force_node.models.mf61 import MF61
 
 MODEL_CLASSES: Dict[str, Type[TireModel]] = {
-    cls.NAME: cls for cls in (MagicFormula, Dugoff, ModifiedDugoff, MF61, MF52)
+    cls.NAME: cls for cls in (MagicFormula, Dugoff, ModifiedDugoff, MF61, MF52, Linear)
 }
 #: Names accepted by :func:`make_model`, in the order they are documented.
 MODEL_NAMES = tuple(MODEL_CLASSES)
