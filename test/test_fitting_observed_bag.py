@@ -110,9 +110,14 @@ def test_a_bag_estimated_without_yaw_inertia_names_the_missing_topics(tmp_path, 
 
 def test_a_straight_part_is_refused_for_want_of_lateral_excitation(estimated, tmp_path, capsys):
     out = tmp_path / 'fit.yaml'
-    assert _fit(estimated, out, '--free', 'LKY', '--until', '4') == 1
+    # The drive's first 4 s accelerate from rest: slower than the default --min-speed.
+    assert _fit(estimated, out, '--free', 'LKY', '--until', '4', '--min-speed', '1') == 1
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and 'no lateral excitation' in err[0]
+    assert not out.exists()
+    assert _fit(estimated, out, '--free', 'LKY', '--until', '4') == 1
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and 'no instant with every wheel at 8 m/s or faster' in err[0]
     assert not out.exists()
 
 

@@ -170,3 +170,41 @@ def test_a_drive_without_cornering_is_refused_in_one_line(drive):
                              'rear': data.rear * 0.01})
     with pytest.raises(FitDataError, match='no lateral excitation'):
         check_excitation(straight, car.mass)
+
+
+def test_lateral_acceleration_from_the_odometry_matches_the_imu(drive):
+    # A log without a lateral accelerometer (lateral_acceleration_source odom): f_y is
+    # r v_x (as the body motion gives it) plus v_y' here. On the simulator's flat road it
+    # is the chassis' lateral acceleration, so the axle forces match the IMU's but for the
+    # rolling sprung body's own lateral motion (0.09 m/s^2 RMS, 2.5 % of f_y).
+    car, run = drive
+    seen = _observed(car, run)
+    body = run.body
+    force = body['specific_force'].copy()
+    force[:, 1] = body['yaw_rate'] * body['vx']
+    config = build_config(dict(DEMO_CAR, lateral_acceleration_source='odom'))
+    motion = Motion(time=run.time, specific_force=force, yaw_rate=body['yaw_rate'],
+                    speed=body['vx'], wheel_speed=run.wheels['omega'],
+                    effort=run.wheels['torque'], normal_load=run.wheels['load'],
+                    lateral_velocity=body['vy'])
+    odometry = observe(settings_from(config.values, config.wheels, config.radius), motion,
+                       False)
+    centripetal = observe(settings_from(config.values, config.wheels, config.radius),
+                          Motion(**{**motion.__dict__, 'lateral_velocity': None}), False)
+    rows = np.isfinite(seen.front) & (run.time > 2.0)
+
+    def rms(values):
+        return np.sqrt(np.mean(values[rows] ** 2))
+    for imu, odom, alone in ((seen.front, odometry.front, centripetal.front),
+                             (seen.rear, odometry.rear, centripetal.rear)):
+        assert rms(imu - odom) < 0.05 * rms(imu)
+        # Without v_y' (the centripetal part alone) the transients are off by much more.
+        assert rms(imu - alone) > 2.0 * rms(imu - odom)
+
+
+def test_lateral_acceleration_from_the_odometry_excludes_the_observer():
+    with pytest.raises(ValueError, match='lateral_acceleration_source odom'):
+        build_config(dict(DEMO_CAR, lateral_acceleration_source='odom',
+                          lateral_velocity_source='observer',
+                          **{'vehicle.front_cornering_stiffness': 1e5,
+                             'vehicle.rear_cornering_stiffness': 1e5}))
