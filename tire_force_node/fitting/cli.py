@@ -135,7 +135,7 @@ def build_parser() -> argparse.ArgumentParser:
     add_window_options(source)
     source.add_argument('--min-speed', type=finite(0.0, 'm/s'), default=DEFAULT_MIN_SPEED,
                         metavar='M/S', help=f'{OBSERVED}: leave out the instants with a wheel '
-                        'slower than this (their slip angles are the lateral velocity\'s '
+                        "slower than this (their slip angles are the lateral velocity's "
                         'noise over v_x) (default: %(default)g)')
     source.add_argument('--score-from', type=finite(0.0, 's'), metavar='SECONDS',
                         help='bags: also score the fitted model (and its start, the '

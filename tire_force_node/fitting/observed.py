@@ -144,10 +144,9 @@ def rolling_only(data: ObservedFitData, min_speed: float) -> ObservedFitData:
     instants = ('slip_ratio', 'slip_angle', 'wheel_load', 'wheel_speed', 'steering', 'front',
                 'rear', 'wheel_fx') + (() if data.camber is None else ('camber',))
     note = (f'{np.count_nonzero(~keep)} instant(s) with a wheel below {min_speed:g} m/s not '
-            'fitted (their slip angles are the lateral velocity\'s noise over v_x)')
+            "fitted (their slip angles are the lateral velocity's noise over v_x)")
     return replace(data, notes=data.notes + (note,),
                    **{name: getattr(data, name)[keep] for name in instants})
-
 
 
 def without_unobserved_fx(data: ObservedFitData) -> ObservedFitData:
@@ -164,5 +163,5 @@ def without_unobserved_fx(data: ObservedFitData) -> ObservedFitData:
     if np.isfinite(data.wheel_fx).any():
         return data
     note = ("no wheel Fx observed (no wheel torques): the model's Fx is left out of the axle "
-            'balance (its yaw moment and steering rotation would be the slip ratios\' noise)')
+            "balance (its yaw moment and steering rotation would be the slip ratios' noise)")
     return replace(data, balance_fx=False, notes=data.notes + (note,))
