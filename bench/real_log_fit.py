@@ -103,7 +103,7 @@ def fit_and_score(estimated: Path, car: Path, work: Path, split: float,
 
 def table(rows: Sequence[Row]) -> str:
     """Return the Markdown table of the rows, ratios to the baseline's both-axle RMSE."""
-    base = next(row for row in rows if row.model == BASELINE).both
+    base = next((row.both for row in rows if row.model == BASELINE), math.nan)
     lines = ['| model | fitted | held (weak) | front RMSE [N] | rear RMSE [N] | both [N] | '
              f'× {BASELINE} |', '|---|---|---|---:|---:|---:|---:|']
     for row in rows:

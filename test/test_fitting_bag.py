@@ -135,3 +135,32 @@ def test_bag_timeouts_out_of_range_are_usage_errors(tmp_path, capsys, option, va
     assert stop.value.code == 2
     assert f"argument {option}: must be a finite number >= 0 s, got '{value}'" \
         in capsys.readouterr().err
+
+
+def test_score_from_reports_the_unseen_window_of_the_same_bags(drive_bags, tmp_path, capsys):
+    # Fitted on 0-2.5 s, scored on 2.5-4 s: the fitted Dugoff's errors there are the 20 N
+    # noise (its own model measured the bag), its start's far more; the numbers are those
+    # of fitting.holdout.scores on the window read as the fit reads its data.
+    from tire_force_node.fitting.holdout import scores
+    out = tmp_path / 'fit.yaml'
+    argv = ['--model', 'dugoff', '--bag', drive_bags[0], '--until', '2.5', '--score-from',
+            '2.5', '--set', 'cornering_stiffness=20000', '-o', str(out)]
+    assert cli.main(argv) == 0
+    report = capsys.readouterr().out
+    held_out = report.split('## Held out: ', 1)[1]
+    assert held_out.startswith(f'bag {drive_bags[0]}') and '2.5 s to the end' in held_out
+    args = cli.build_parser().parse_args(argv)
+    data = cli.held_out_data(args)
+    assert data.speed.size == 4 * 75   # 1.5 s at 50 Hz, four wheels
+    _, fitted = model_from_params_file(out)
+    errors = scores(data, [('fitted', fitted), ('start', make_model(
+        'dugoff', cornering_stiffness=20000.0))])
+    assert 15.0 < errors['fitted']['Fy'][1] < 25.0
+    assert errors['start']['Fy'][1] > 5.0 * errors['fitted']['Fy'][1]
+    # The report's RMSE table: per load band, start and fitted side by side.
+    worst = held_out.split('RMSE per load band')[1].split('| **worst band** | ')[1]
+    fx_start, fx_fitted, fy_start, fy_fitted = map(float, worst.split(' |')[:4])
+    assert 15.0 < fy_fitted < 25.0 and fy_start > 5.0 * fy_fitted
+    assert cli.main(['--model', 'dugoff', '--reference', 'dugoff', '--score-from', '1',
+                     '-o', str(out)]) == 1
+    assert 'give --bag' in capsys.readouterr().err
