@@ -9,7 +9,7 @@ observed axle forces (``tire_force_estimate``); then every model fitted by
 table: RMSE per axle, both axles together, and the ratio to the linear
 cornering-stiffness-plus-offset tyre fitted the same way (the baseline).
 
-    .venv/bin/python bench/real_log_fit.py [--work DIR] [--until S]
+    .venv/bin/python bench/real_log_fit.py [--work DIR] [--until S] [--estimated BAG CAR]
 """
 
 import argparse
@@ -123,16 +123,19 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
                         'the rest (default: all of it, %(default)g s)')
     parser.add_argument('--models', default=','.join(FITS), metavar='A,B',
                         help='models (default: %(default)s)')
+    parser.add_argument('--estimated', nargs=2, type=Path, metavar=('BAG', 'CAR.yaml'),
+                        help='the log already estimated (as docs/your_car_log.md steps 1-3 '
+                        'make it) and its calibrated car file: skip those steps')
     args = parser.parse_args(argv)
     real = shared_real_data()
-    if real is None:
+    if real is None and args.estimated is None:
         print(f'no {LOG} in ../shared/real_data: nothing to fit')
         return 1
     models = [name.strip() for name in args.models.split(',') if name.strip()]
     with tempfile.TemporaryDirectory() as scratch:
         work = args.work or Path(scratch)
         work.mkdir(parents=True, exist_ok=True)
-        estimated, car = prepare(real, work)
+        estimated, car = args.estimated or prepare(real, work)
         split = FIT_SHARE * args.until
         end = None if args.until >= LOG_SECONDS else args.until
         rows = fit_and_score(estimated, car, work, split, end, models)
