@@ -14,7 +14,7 @@ from typing import Dict, Optional, Sequence, Tuple
 
 from tire_force_node.fitting.data import FitData
 from tire_force_node.fitting.observed import ObservedFitData
-from tire_force_node.fitting.observed_report import error_table, observed_errors, ROWS
+from tire_force_node.fitting.observed_report import error_table, observed_errors
 from tire_force_node.fitting.report import Band, band_errors, error_tables, load_bands
 from tire_force_node.models import TireModel
 
@@ -50,6 +50,3 @@ def holdout_section(data: FitData, models: Sequence[Tuple[str, TireModel]],
     bands = load_bands(data.normal_load, edges)
     return title + error_tables(bands, [(label, band_errors(model, data, bands))
                                         for label, model in models])
-
-
-__all__ = ['holdout_section', 'ROWS', 'scores', 'Scores']
