@@ -14,6 +14,8 @@ from __future__ import annotations
 import re
 from typing import Dict, Mapping, Sequence
 
+from tire_force_node.messages import observed
+
 DEFAULT_WHEELS = ('front_left', 'front_right', 'rear_left', 'rear_right')
 
 VECTOR3_STAMPED = 'geometry_msgs/msg/Vector3Stamped'
@@ -34,7 +36,7 @@ TOPIC_TYPES: Mapping[str, str] = {
 }
 INPUTS = ('slip', 'load', 'velocity')
 #: The axles whose lateral force is observed from the car's motion (``AXLE/observed_force``).
-AXLES = ('front_axle', 'rear_axle')
+AXLES = observed.AXLES
 
 #: The replay tool's record of the node's active model (std_msgs/String holding JSON).
 MODEL_RECORD_TOPIC = '/tire_force_replay/active_model'

@@ -38,6 +38,7 @@ from tire_force_node.estimation.joints import JointReader
 from tire_force_node.estimation.observed_forces import observe_motion, ObservedForces
 from tire_force_node.estimation.params_file import config_from_params_file, NODE_NAME
 from tire_force_node.messages import conversion, vehicle
+from tire_force_node.messages.observed import KIND, observed_wrenches
 
 TOOL = 'tire_force_estimate'
 #: The per-wheel topics written, in the order the force node wants them for one stamp.
@@ -180,48 +181,29 @@ def estimate_all(config: EstimatorConfig, joints: JointStates, imu: Stream, odom
 
 
 def observe_all(config: EstimatorConfig, joints: JointStates, chosen: np.ndarray,
-                result: Estimates, inputs: Inputs) -> ObservedForces:
+                result: Estimates, inputs: Inputs, usable: np.ndarray) -> ObservedForces:
     """Return the forces observed from the motion at the estimated stamps (zero lag)."""
     stamps = np.array(joints.stream.stamps, dtype=np.int64)[chosen]
     return observe_motion(config, (stamps - stamps[0]) / conversion.NS_PER_S, inputs,
                           np.array(joints.effort).reshape(-1, len(config.wheels))[chosen],
-                          result.normal_load, causal=False)
+                          result.normal_load, causal=False, usable=usable)
 
 
 def write_observed(writer: BagWriter, ns: str, config: EstimatorConfig, joints: JointStates,
                    chosen: np.ndarray, observed: ObservedForces) -> None:
     """
-    Write ``AXLE/observed_force`` (vehicle frame) and ``W/observed_force`` (wheel frame).
+    Write ``vehicle``, ``AXLE`` and ``W/observed_force`` (WrenchStamped) of every stamp.
 
-    Axles: force.y the axle's lateral force, force.x 0 (an axle's share of the total Fx is
-    not observed; the total is ``vehicle/observed_force`` force.x, with m f_y on force.y and
-    I_z r' on torque.z). Only stamps with an observed value are written.
+    Their fields: :mod:`tire_force_node.messages.observed` (the node's, too). Only the
+    stamps with an observed value are written.
     """
-    vehicle_topic = topics.wheel_topic(ns, 'vehicle', 'observed_force')
+    frame = config['marker_frame']
     for row, index in enumerate(chosen):
         stamp, log_time = joints.stream.stamps[index], joints.log_times[index]
-        for topic, frame, values in observed_rows(ns, config, observed, row, vehicle_topic):
-            writer.write(topic, log_time, conversion.wrench_stamped_cdr(stamp, frame, *values))
-
-
-def observed_rows(ns: str, config: EstimatorConfig, observed: ObservedForces, row: int,
-                  vehicle_topic: str) -> List[Tuple[str, str, Tuple[float, float, float, float]]]:
-    """Return (topic, frame_id, (Fx, Fy, Fz, Mz)) of one row's observed forces."""
-    out = []
-    frame = config['marker_frame'] if 'marker_frame' in config.values else 'base_link'
-    if np.isfinite(observed.longitudinal[row]) and np.isfinite(observed.lateral[row]):
-        moment = observed.yaw_moment[row]
-        out.append((vehicle_topic, frame, (observed.longitudinal[row], observed.lateral[row],
-                                           0.0, moment if np.isfinite(moment) else 0.0)))
-    for axle, value in zip(topics.AXLES, (observed.front[row], observed.rear[row])):
-        if np.isfinite(value):
-            out.append((topics.wheel_topic(ns, axle, 'observed_force'), frame,
-                        (0.0, value, 0.0, 0.0)))
-    for w, wheel in enumerate(config.wheels):
-        if np.isfinite(observed.wheel_fx[row, w]):
-            out.append((topics.wheel_topic(ns, wheel, 'observed_force'), wheel,
-                        (observed.wheel_fx[row, w], 0.0, 0.0, 0.0)))
-    return out
+        for name, frame_id, values in observed_wrenches(frame, config.wheels,
+                                                        *observed.at(row)):
+            writer.write(topics.wheel_topic(ns, name, KIND), log_time,
+                         conversion.wrench_stamped_cdr(stamp, frame_id, *values))
 
 
 def write_outputs(writer: BagWriter, ns: str, config: EstimatorConfig, joints: JointStates,
@@ -289,7 +271,7 @@ def run(args: argparse.Namespace) -> Summary:
         if not joints.stream.stamps:
             raise BagError(args.input, 'has no usable message', joints.stream.topic)
         chosen, result, usable, inputs = estimate_all(config, joints, imu, odom, summary)
-        observed = observe_all(config, joints, chosen, result, inputs) \
+        observed = observe_all(config, joints, chosen, result, inputs, usable) \
             if result is not None else None
         own = [topics.wheel_topic(args.namespace, w, k) for w in config.wheels
                for k in OUTPUTS] + observed_topics(args.namespace, config, observed)

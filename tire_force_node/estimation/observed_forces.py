@@ -29,7 +29,7 @@ inputs and the relative errors of the mass, yaw and wheel inertias.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Mapping, NamedTuple, Tuple
+from typing import Mapping, NamedTuple, Optional, Tuple
 
 import numpy as np
 from numpy.lib.stride_tricks import sliding_window_view
@@ -177,6 +177,12 @@ class ObservedForces:
     longitudinal_sigma: np.ndarray
     wheel_fx_sigma: np.ndarray
 
+    def at(self, row: int) -> Tuple[float, float, float, float, float, Tuple[float, ...]]:
+        """Return (longitudinal, lateral, yaw moment, front, rear, wheel Fx) of one row."""
+        return (float(self.longitudinal[row]), float(self.lateral[row]),
+                float(self.yaw_moment[row]), float(self.front[row]), float(self.rear[row]),
+                tuple(float(v) for v in self.wheel_fx[row]))
+
 
 def observe(settings: ObserverSettings, motion: Motion, causal: bool) -> ObservedForces:
     """Return the forces observed from ``motion`` (offline: ``causal`` False, zero lag)."""
@@ -236,19 +242,34 @@ def _wheel_forces(s: ObserverSettings, motion: Motion,
     return fx, sigma
 
 
+def motion_of(config: EstimatorConfig, time: np.ndarray, inputs: Inputs, effort: np.ndarray,
+              normal_load: np.ndarray, usable: Optional[np.ndarray] = None) -> Motion:
+    """
+    Return the :class:`Motion` of the estimator's aligned ``inputs`` of N instants.
+
+    :param time: (N,) s of the joint_states stamps; :param effort: (N, 4) the wheel
+    joints' effort (NaN absent); :param normal_load: (N, 4) the estimated loads, N;
+    :param usable: (N, 4) whether each wheel's joints were in the message (a missing
+    joint's speed is NaN: no Fx of that wheel from a window holding it).
+    """
+    wheel_speed = inputs.joint_velocity * config.joint_sign
+    if usable is not None:
+        wheel_speed = np.where(usable, wheel_speed, np.nan)
+    return Motion(time=np.asarray(time, float), specific_force=inputs.specific_force,
+                  yaw_rate=inputs.yaw_rate, speed=inputs.vx, wheel_speed=wheel_speed,
+                  effort=effort, normal_load=normal_load)
+
+
 def observe_motion(config: EstimatorConfig, time: np.ndarray, inputs: Inputs,
-                   effort: np.ndarray, normal_load: np.ndarray,
-                   causal: bool) -> ObservedForces:
+                   effort: np.ndarray, normal_load: np.ndarray, causal: bool,
+                   usable: Optional[np.ndarray] = None) -> ObservedForces:
     """
     Return the forces observed from the estimator's aligned ``inputs`` of N instants.
 
-    :param time: (N,) s of the joint_states stamps; :param effort: (N, 4) the wheel
-    joints' effort (NaN absent); :param normal_load: (N, 4) the estimated loads, N.
-    The one call of the node (``causal``, its last rows) and the offline tool.
+    The batch form (the offline tool: ``causal`` False); the live node steps
+    :class:`tire_force_node.estimation.live_observer.LiveObserver`, which calls
+    :func:`observe` on its last ``window`` rows. Arguments as :func:`motion_of`.
     """
     settings = settings_from(config.values, config.wheels, config.radius)
-    motion = Motion(time=np.asarray(time, float), specific_force=inputs.specific_force,
-                    yaw_rate=inputs.yaw_rate, speed=inputs.vx,
-                    wheel_speed=inputs.joint_velocity * config.joint_sign,
-                    effort=effort, normal_load=normal_load)
-    return observe(settings, motion, causal)
+    return observe(settings, motion_of(config, time, inputs, effort, normal_load, usable),
+                   causal)

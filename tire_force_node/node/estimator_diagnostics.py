@@ -47,6 +47,8 @@ class EstimatorCounters:
     held: int = 0
     airborne: Dict[str, int] = field(default_factory=dict)
     last_problem: str = ''
+    #: What the parameters leave out of the observed forces ('' none), as logged once.
+    unobserved: str = ''
 
     def snapshot(self) -> 'EstimatorCounters':
         """Return a copy, to compare the next report with."""
@@ -74,5 +76,6 @@ def status(name: str, wheels: Sequence[str], now: EstimatorCounters,
     values += [(key, str(getattr(now, key))) for key in ('cycles', *PROBLEMS, 'held')]
     values += [(f'{wheel}_airborne', str(now.airborne.get(wheel, 0))) for wheel in wheels]
     values.append(('last_problem', now.last_problem))
+    values.append(('observed_force', now.unobserved or 'all observed'))
     return DiagnosticStatus(level=code, name=name, message=message, hardware_id=name,
                             values=[KeyValue(key=k, value=v) for k, v in values])

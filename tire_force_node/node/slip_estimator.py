@@ -4,7 +4,11 @@ The slip estimator node: a car's standard topics in, the force node's per-wheel 
 Subscribes (relative names, remappable) ``joint_states`` (sensor_msgs/JointState),
 ``imu`` (sensor_msgs/Imu) and ``odom`` (nav_msgs/Odometry), and publishes for each wheel W
 of ``wheels`` ``W/load``, ``W/velocity`` and ``W/slip``, in that order, stamped with the
-joint_states stamp: exactly the inputs ``tire_force_node`` takes.
+joint_states stamp: exactly the inputs ``tire_force_node`` takes. It also publishes the
+forces observed from the car's motion, ``vehicle``, ``front_axle``, ``rear_axle`` and
+``W/observed_force``, where their parameters are given
+(:mod:`tire_force_node.node.observed_publisher`: the offline tool's equations with a causal
+differentiator, and its message fields).
 
 Inputs are aligned by header stamp, not by arrival
 (:class:`tire_force_node.estimation.alignment.LiveAligner`): a joint_states message waits
@@ -69,6 +73,7 @@ from tire_force_node.node.diagnostics import Throttle
 from tire_force_node.node.estimator_diagnostics import EstimatorCounters, status
 from tire_force_node.node.estimator_parameters import descriptor
 from tire_force_node.node.force_markers import arrows
+from tire_force_node.node.observed_publisher import ObservedPublisher
 from tire_force_node.node.pair_parameter_service import estimator_services
 from tire_force_node.node.raw_endpoints import qos_profile, take_waiting
 from tire_force_node.node.serve import serve
@@ -137,13 +142,15 @@ class SlipEstimator(Node):
         config = self._config
         self._reader = JointReader(config)
         self._motion = BodyMotion(config)
+        self._observed = ObservedPublisher(self, MESSAGES, OUTPUT_QOS)
         self._aligner: LiveAligner = LiveAligner(
             SampleBuffer(_ns(config['imu_timeout']), vehicle.IMU_WIDTH),
             SampleBuffer(_ns(config['odom_timeout']), vehicle.ODOM_WIDTH),
             config['max_wait'])
         self.counters = EstimatorCounters(airborne=dict.fromkeys(wheels, 0))
-        self._reported = self.counters.snapshot()
         self._throttle = Throttle(LOG_THROTTLE_S)
+        self._configure_observed(config)
+        self._reported = self.counters.snapshot()
         self._outputs = {wheel: [(kind, self.create_publisher(msg_type, f'{wheel}/{kind}',
                                                               OUTPUT_QOS))
                                  for kind, msg_type in (('load', WrenchStamped),
@@ -215,9 +222,17 @@ class SlipEstimator(Node):
         config = self._config = prepared[1]
         self._reader = JointReader(config)
         self._motion = BodyMotion(config)  # a new set starts the observers afresh
+        self._configure_observed(config)
         self._aligner.imu.timeout_ns = _ns(config['imu_timeout'])
         self._aligner.odom.timeout_ns = _ns(config['odom_timeout'])
         self._aligner.max_wait_s = config['max_wait']
+
+    def _configure_observed(self, config: EstimatorConfig) -> None:
+        """Start the observed forces of ``config``; say once what its parameters leave out."""
+        text = self._observed.configure(config)
+        if text and text != self.counters.unobserved:
+            self.get_logger().warning(f'observed forces: {text}')
+        self.counters.unobserved = text
 
     # Inputs -----------------------------------------------------------------------------
 
@@ -277,7 +292,8 @@ class SlipEstimator(Node):
                           f'({dropped} waiting joint_states)')
         self.counters.missed_joint_states = self._joint_stamps.missed
         joints = self._reader.read(names, velocity, position)
-        self._aligner.push(stamp, self._now_s(), (self._config, joints))
+        effort = self._reader.efforts(names, msg.effort)
+        self._aligner.push(stamp, self._now_s(), (self._config, joints, effort))
         self._release()
 
     def _now_s(self) -> float:
@@ -298,7 +314,7 @@ class SlipEstimator(Node):
             self._wait_timer.reset()
 
     def _answer(self, item: Released) -> None:
-        config, joints = item.payload
+        config, joints, effort = item.payload
         at = _stamp_text(item.stamp_ns)
         if item.waited_out:
             self._problem('waited_out', f'joint_states at {at} waited max_wait '
@@ -315,15 +331,18 @@ class SlipEstimator(Node):
         if joints.missing:
             self._problem('missing_joints', f'joint_states at {at}: missing '
                           f'{", ".join(joints.missing)}: no output for its wheel')
-        self._publish(config, item, joints)
+        self._publish(config, item, joints, effort)
 
-    def _publish(self, config: EstimatorConfig, item: Released, joints: WheelJoints) -> None:
+    def _publish(self, config: EstimatorConfig, item: Released, joints: WheelJoints,
+                 effort: np.ndarray) -> None:
         stamp = item.stamp_ns
         if self._motion.config is not config:  # a message of the set before the last one
             self._motion = BodyMotion(config)
-        result = estimate(config, aligned_inputs(
-            self._motion, np.array([stamp], dtype=np.int64), joints.velocity[None],
-            joints.steering[None], item.imu[None], item.odom[None]))
+            self._configure_observed(config)
+        inputs = aligned_inputs(self._motion, np.array([stamp], dtype=np.int64),
+                                joints.velocity[None], joints.steering[None], item.imu[None],
+                                item.odom[None])
+        result = estimate(config, inputs)
         cycle = []
         for w, wheel in enumerate(config.wheels):
             if not joints.usable[w]:
@@ -344,6 +363,7 @@ class SlipEstimator(Node):
                                                   result.camber[0, w])}
             for kind, publisher in self._outputs[wheel]:
                 publisher.publish(messages[kind])
+        self._observed.publish(stamp, inputs, effort, result.normal_load, joints.usable)
         self.counters.cycles += 1
         if self.on_cycle is not None:
             self.on_cycle(stamp, cycle)
@@ -400,6 +420,10 @@ Topics, relative to the node's namespace (remap with -r joint_states:=/my/joints
   out W/load         geometry_msgs/WrenchStamped, wrench.force.z = normal load (N)
   out W/velocity     geometry_msgs/TwistStamped, twist.linear.x = wheel-plane speed (m/s)
   out W/slip         geometry_msgs/Vector3Stamped: slip ratio, slip angle (rad), camber (rad)
+  out vehicle/observed_force, front_axle/observed_force, rear_axle/observed_force,
+      W/observed_force
+                     geometry_msgs/WrenchStamped: forces observed from the motion
+                     (docs/estimation.md), where their parameters are given
   out markers        visualization_msgs/MarkerArray of W/force arrows (publish_markers)
   out /diagnostics   diagnostic_msgs/DiagnosticArray at 1 Hz
 Outputs carry the joint_states stamp; IMU and odometry are taken at that stamp."""
