@@ -117,13 +117,18 @@ def system():
             executor.shutdown()
 
 
-def offline_outputs(tmp_path, messages, config):
-    """Return {(wheel, kind): [(stamp, values)]} as tire_force_estimate computes them."""
+def offline_run(tmp_path, messages, config):
+    """Return (joints, chosen, result, usable, inputs) of tire_force_estimate on ``messages``."""
     bag = write_messages(tmp_path / 'bag', 'sqlite3', messages)
     with BagReader(bag) as reader:
         joints, imu, odom = offline.read_inputs(
             reader, {'joint_states': '/joint_states', 'imu': '/imu', 'odom': '/odom'}, config)
-    chosen, result, usable, _ = offline.estimate_all(config, joints, imu, odom, offline.Summary())
+    return (joints, *offline.estimate_all(config, joints, imu, odom, offline.Summary()))
+
+
+def offline_outputs(tmp_path, messages, config):
+    """Return {(wheel, kind): [(stamp, values)]} as tire_force_estimate computes them."""
+    joints, chosen, result, usable, _ = offline_run(tmp_path, messages, config)
     expected = {}
     for row, index in enumerate(chosen):
         stamp = joints.stream.stamps[index]

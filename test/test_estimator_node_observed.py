@@ -13,14 +13,12 @@ the force moves in that lag.
 import itertools
 import math
 
-from bag_test_utils import write_messages
 from node_test_utils import NS, Probe, ros_context, spin_for, spin_until
 import numpy as np
 import pytest
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.parameter import Parameter
-from test_estimator_node import Feeder
-from tire_force_node.bag.store import BagReader
+from test_estimator_node import Feeder, offline_run
 from tire_force_node.car_logs import estimate as offline
 from tire_force_node.messages.observed import observed_wrenches
 from tire_force_node.node.pipeline import make_pipeline
@@ -86,12 +84,7 @@ def system(request):
 
 def offline_observed(tmp_path, messages, config):
     """Return {name: [(stamp, (Fx, Fy, Fz, Mz))]} as tire_force_estimate writes them."""
-    bag = write_messages(tmp_path / 'bag', 'sqlite3', messages)
-    with BagReader(bag) as reader:
-        joints, imu, odom = offline.read_inputs(
-            reader, {'joint_states': '/joint_states', 'imu': '/imu', 'odom': '/odom'}, config)
-    chosen, result, usable, inputs = offline.estimate_all(config, joints, imu, odom,
-                                                          offline.Summary())
+    joints, chosen, result, usable, inputs = offline_run(tmp_path, messages, config)
     observed = offline.observe_all(config, joints, chosen, result, inputs, usable)
     expected = {}
     for row, index in enumerate(chosen):

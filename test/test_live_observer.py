@@ -105,7 +105,7 @@ def test_the_causal_lag_against_a_ramp_and_a_sine_is_half_the_window(run):
 
 
 def test_the_live_slope_noise_is_the_stated_gain():
-    """White noise sigma on the yaw rate gives I_z r' a spread of I_z sigma sqrt(12/(n(n^2-1)))/dt."""
+    """White noise sigma on r gives I_z r' a spread I_z sigma sqrt(12/(n(n^2-1)))/dt."""
     config = build_config(PARAMS)
     count = 4000
     stamps = np.arange(count) * 10_000_000 + 10 ** 9

@@ -18,7 +18,7 @@ from typing import Deque, List, Optional, Tuple
 
 import numpy as np
 from tire_force_node.estimation.estimator import Inputs
-from tire_force_node.estimation.observed_forces import (motion_of, Motion, observe,
+from tire_force_node.estimation.observed_forces import (Motion, motion_of, observe,
                                                         ObservedForces, ObserverSettings,
                                                         settings_from)
 from tire_force_node.estimation.parameters import EstimatorConfig
