@@ -2,8 +2,9 @@
 The live, causal form of the observed forces: one joint_states instant at a time.
 
 :class:`LiveObserver` keeps the motion of the last ``observed_force.window`` instants and
-hands them to :func:`~tire_force_node.estimation.observed_forces.observe` (causal): the
-offline batch's equations, never a copy. Its forces at an instant are therefore the
+hands their line (:func:`~tire_force_node.estimation.observed_forces.window_line`) to
+:func:`~tire_force_node.estimation.observed_forces.forces_of`: the offline batch's
+differentiator and equations, never a copy, without the batch's per-call set-up. Its forces at an instant are therefore the
 batch's causal row there, which is the offline (centred, zero-lag) row of the same
 samples, (n - 1)/2 instants earlier: the live lag. Until the window is full, after a
 start, a new parameter set or a stamp that is not later than the one before, there is
@@ -13,14 +14,14 @@ no value.
 from __future__ import annotations
 
 from collections import deque
-from dataclasses import fields
 from typing import Deque, List, Optional, Tuple
 
 import numpy as np
 from tire_force_node.estimation.estimator import Inputs
-from tire_force_node.estimation.observed_forces import (Motion, motion_of, observe,
+from tire_force_node.estimation.observed_forces import (body_values, forces_of, motion_of,
                                                         ObservedForces, ObserverSettings,
-                                                        settings_from)
+                                                        settings_from, wheel_values,
+                                                        window_line)
 from tire_force_node.estimation.parameters import EstimatorConfig
 
 #: Nanoseconds per second of the stamps (as the offline tool's times: exact division).
@@ -46,8 +47,11 @@ class LiveObserver:
     def __init__(self, config: EstimatorConfig) -> None:
         """Start with an empty window for ``config``'s parameters."""
         self.config = config
-        self.settings = settings_from(config.values, config.wheels, config.radius)
-        self._rows: Deque[Tuple[int, Motion]] = deque(maxlen=self.settings.window)
+        self.settings = settings = settings_from(config.values, config.wheels, config.radius)
+        self._wheels = bool(settings.torque_known.any())
+        #: (stamp, time s, body values (4,), wheel values (12,)) of the last instants.
+        self._rows: Deque[Tuple[int, float, np.ndarray, np.ndarray]] = deque(
+            maxlen=settings.window)
         self._origin = 0
 
     def restart(self) -> None:
@@ -68,14 +72,17 @@ class LiveObserver:
             self.restart()
         if not self._rows:
             self._origin = stamp_ns
-        time = np.array([(stamp_ns - self._origin) / NS_PER_S])
-        self._rows.append((stamp_ns, motion_of(
-            self.config, time, inputs, np.asarray(effort, float).reshape(1, -1),
-            np.asarray(normal_load, float).reshape(1, -1),
-            np.asarray(usable, bool).reshape(1, -1))))
+        time = (stamp_ns - self._origin) / NS_PER_S
+        motion = motion_of(self.config, np.array([time]), inputs,
+                           np.asarray(effort, float).reshape(1, -1),
+                           np.asarray(normal_load, float).reshape(1, -1),
+                           np.asarray(usable, bool).reshape(1, -1))
+        wheels = wheel_values(self.settings, motion)[0] if self._wheels else None
+        self._rows.append((stamp_ns, time, body_values(motion)[0], wheels))
         if len(self._rows) < self.settings.window:
             return None
-        window = Motion(*(np.concatenate([getattr(motion, f.name) for _, motion in self._rows])
-                          for f in fields(Motion)))
-        forces = observe(self.settings, window, causal=True)
-        return ObservedForces(*(getattr(forces, f.name)[-1:] for f in fields(ObservedForces)))
+        times = np.array([[row[1] for row in self._rows]])
+        body = window_line(times, np.array([row[2] for row in self._rows]).T[None])
+        wheel = window_line(times, np.array([row[3] for row in self._rows]).T[None]) \
+            if self._wheels else None
+        return forces_of(self.settings, body, wheel)

@@ -70,18 +70,27 @@ def local_line(time: np.ndarray, values: np.ndarray, samples: int, causal: bool)
     gain = np.full(count, np.nan)
     valid = np.zeros(count, bool)
     if count >= samples:
-        t = sliding_window_view(np.asarray(time, dtype=float), samples)
-        centred = t - t.mean(axis=1, keepdims=True)
-        spread = np.sum(centred * centred, axis=1)
-        window = sliding_window_view(flat, samples, axis=0)  # (M, k, n)
-        mean = window.mean(axis=2)
-        tilt = np.einsum('mkn,mn->mk', window - mean[:, :, None], centred) / spread[:, None]
+        line = window_line(sliding_window_view(np.asarray(time, dtype=float), samples),
+                           sliding_window_view(flat, samples, axis=0))
         first = samples - 1 if causal else samples // 2
-        rows = slice(first, first + len(t))
-        level[rows], slope[rows] = mean, tilt
-        gain[rows] = 1.0 / np.sqrt(spread)
+        rows = slice(first, first + len(line.level))
+        level[rows], slope[rows], gain[rows] = line.level, line.slope, line.slope_gain
         valid[rows] = True
     return Line(level.reshape(shape), slope.reshape(shape), gain, valid)
+
+
+def window_line(time: np.ndarray, values: np.ndarray) -> Line:
+    """
+    Return the least-squares line of each of M complete windows of n samples.
+
+    :param time: (M, n) s; :param values: (M, k, n). The one computation of both forms:
+    :func:`local_line` (every window of a log) and the live observer (its last window).
+    """
+    centred = time - time.mean(axis=1, keepdims=True)
+    spread = np.sum(centred * centred, axis=1)
+    mean = values.mean(axis=2)
+    tilt = np.einsum('mkn,mn->mk', values - mean[:, :, None], centred) / spread[:, None]
+    return Line(mean, tilt, 1.0 / np.sqrt(spread), np.ones(len(time), bool))
 
 
 @dataclass(frozen=True)
@@ -184,14 +193,37 @@ class ObservedForces:
                 tuple(float(v) for v in self.wheel_fx[row]))
 
 
+def body_values(motion: Motion) -> np.ndarray:
+    """Return the (N, 4) inputs of the body balance: f_x, f_y, speed, yaw rate."""
+    return np.column_stack([motion.specific_force[:, :2], motion.speed, motion.yaw_rate])
+
+
+def wheel_values(settings: ObserverSettings, motion: Motion) -> np.ndarray:
+    """Return the (N, 12) inputs of the wheels' spin balance: speeds, torques, loads."""
+    return np.column_stack([motion.wheel_speed, motion.effort * settings.effort_sign,
+                            motion.normal_load])
+
+
 def observe(settings: ObserverSettings, motion: Motion, causal: bool) -> ObservedForces:
     """Return the forces observed from ``motion`` (offline: ``causal`` False, zero lag)."""
-    s, n = settings, settings.window
-    body = local_line(motion.time, np.column_stack(
-        [motion.specific_force[:, :2], motion.speed, motion.yaw_rate]), n, causal)
+    n = settings.window
+    body = local_line(motion.time, body_values(motion), n, causal)
+    wheels = local_line(motion.time, wheel_values(settings, motion), n, causal) \
+        if settings.torque_known.any() else None
+    return forces_of(settings, body, wheels)
+
+
+def forces_of(s: ObserverSettings, body: Line, wheels: Optional[Line]) -> ObservedForces:
+    """
+    Return the forces of N instants from the lines of their inputs (the equations).
+
+    ``body``: the line of :func:`body_values`; ``wheels``: of :func:`wheel_values`, None
+    when no wheel's torque is known. Shared by the batch :func:`observe` and the live
+    :class:`~tire_force_node.estimation.live_observer.LiveObserver`.
+    """
     fx, fy, speed = body.level[:, 0], body.level[:, 1], body.level[:, 2]
     yaw_acceleration = body.slope[:, 3]
-    level_gain = 1.0 / np.sqrt(n)
+    level_gain = 1.0 / np.sqrt(s.window)
     length, a = s.wheelbase, s.cg_to_front_axle
     b = length - a
     drag = 0.5 * s.air_density * s.drag_area * speed * np.abs(speed)
@@ -199,7 +231,7 @@ def observe(settings: ObserverSettings, motion: Motion, causal: bool) -> Observe
     lateral = s.mass * fy
     longitudinal_sigma = np.hypot(s.mass * s.acceleration_noise * level_gain,
                                   s.mass * fx * s.mass_error)
-    nan = np.full(len(motion.time), np.nan)
+    nan = np.full(len(fx), np.nan)
     if s.yaw_inertia > 0.0:
         moment = s.yaw_inertia * yaw_acceleration
         front, rear = (b * lateral + moment) / length, (a * lateral - moment) / length
@@ -211,24 +243,20 @@ def observe(settings: ObserverSettings, motion: Motion, causal: bool) -> Observe
         rear_sigma = np.hypot(a * lateral_sigma, moment_sigma) / length
     else:
         moment = front = rear = front_sigma = rear_sigma = nan
-    wheel_fx, wheel_sigma = _wheel_forces(s, motion, causal)
+    wheel_fx, wheel_sigma = _wheel_forces(s, wheels, len(fx))
     return ObservedForces(front=front, rear=rear, longitudinal=longitudinal, lateral=lateral,
                           yaw_moment=moment, wheel_fx=wheel_fx, front_sigma=front_sigma,
                           rear_sigma=rear_sigma, longitudinal_sigma=longitudinal_sigma,
                           wheel_fx_sigma=wheel_sigma)
 
 
-def _wheel_forces(s: ObserverSettings, motion: Motion,
-                  causal: bool) -> Tuple[np.ndarray, np.ndarray]:
+def _wheel_forces(s: ObserverSettings, line: Optional[Line],
+                  count: int) -> Tuple[np.ndarray, np.ndarray]:
     """Return (Fx, sigma) (N, 4) of the wheels with a known torque; NaN elsewhere."""
-    count = len(motion.time)
     fx = np.full((count, 4), np.nan)
     sigma = np.full((count, 4), np.nan)
-    if not s.torque_known.any():
+    if line is None:
         return fx, sigma
-    torque = motion.effort * s.effort_sign
-    line = local_line(motion.time, np.column_stack([motion.wheel_speed, torque,
-                                                    motion.normal_load]), s.window, causal)
     omega, spin_rate = line.level[:, :4], line.slope[:, :4]
     level, load = line.level[:, 4:8], line.level[:, 8:]
     value = (level - s.wheel_inertia * spin_rate) / s.radius - s.rolling_resistance * load
