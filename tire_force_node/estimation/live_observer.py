@@ -4,11 +4,11 @@ The live, causal form of the observed forces: one joint_states instant at a time
 :class:`LiveObserver` keeps the motion of the last ``observed_force.window`` instants and
 hands their line (:func:`~tire_force_node.estimation.observed_forces.window_line`) to
 :func:`~tire_force_node.estimation.observed_forces.forces_of`: the offline batch's
-differentiator and equations, never a copy, without the batch's per-call set-up. Its forces at an instant are therefore the
-batch's causal row there, which is the offline (centred, zero-lag) row of the same
-samples, (n - 1)/2 instants earlier: the live lag. Until the window is full, after a
-start, a new parameter set or a stamp that is not later than the one before, there is
-no value.
+differentiator and equations, never a copy, without the batch's per-call set-up. Its
+forces at an instant are therefore the batch's causal row there, which is the offline
+(centred, zero-lag) row of the same samples, (n - 1)/2 instants earlier: the live lag.
+Until the window is full, after a start, a new parameter set or a stamp that is not later
+than the one before, there is no value.
 """
 
 from __future__ import annotations
