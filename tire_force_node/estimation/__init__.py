@@ -9,7 +9,9 @@ joint_states stamp), ``body_motion`` (their values turned into the levelled spec
 yaw rate, lateral velocity and attitude, with ``mounting``: the IMU's rotation and lever
 arm, ``attitude``: levelling and the attitude filter, ``sideslip``: the lateral-velocity
 observer), ``kinematics`` (wheel-centre velocities and slips), ``loads`` (normal loads),
-``estimator`` (:func:`estimate`, the one call of both paths).
+``estimator`` (:func:`estimate`, the one call of both paths), ``observed_forces``
+(the forces the car's motion shows: axle lateral forces, total and wheel Fx) and
+``live_observer`` (their causal form, stepped by the node).
 
 >>> from tire_force_node.estimation import build_config, estimate, Inputs
 """

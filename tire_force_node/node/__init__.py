@@ -15,7 +15,8 @@ parameter table and validation), ``arguments`` (the command line, shared), ``con
 ``batch`` (one model call per batch), ``diagnostics`` and ``endpoint_check``
 (``/diagnostics``, peers). The estimator's: ``slip_estimator`` (the rclpy node and
 ``main``), ``estimator_parameters`` (descriptors of the estimation room's specs),
-``estimator_diagnostics``, ``force_markers`` (MarkerArray arrows of W/force), and
+``estimator_diagnostics``, ``observed_publisher`` (the observed forces, live),
+``force_markers`` (MarkerArray arrows of W/force), and
 ``pair_config`` (the pair's generated params YAML). May import rclpy, the models, the
 estimation room, ``messages`` and ``common``; no model's equations, no kinematics.
 """
