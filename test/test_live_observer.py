@@ -14,6 +14,7 @@ import pytest
 from tire_force_node.estimation import build_config, Inputs
 from tire_force_node.estimation.live_observer import LiveObserver, unobserved
 from tire_force_node.estimation.observed_forces import observe_motion
+from tire_force_node.messages.observed import observed_wrenches
 
 RATE = 100.0
 WINDOW = 11
@@ -145,3 +146,16 @@ def test_a_stamp_not_after_the_last_restarts_the_window_and_missing_parameters_a
     bare = LiveObserver(build_config({}))
     assert unobserved(bare.settings, config.wheels).startswith(
         'no front_axle/rear_axle observed_force: vehicle.yaw_inertia is 0 (unknown); ')
+
+
+def test_the_shared_wrench_layout_publishes_no_nan():
+    nan = math.nan
+    wheels = ('front_left', 'front_right', 'rear_left', 'rear_right')
+    got = observed_wrenches('base_link', wheels, 100.0, 2000.0, nan, nan, 900.0,
+                            (nan, 10.0, nan, -20.0))
+    # No yaw inertia: the vehicle's torque.z is 0, no front axle (NaN), the rear's kept.
+    assert got == [('vehicle', 'base_link', (100.0, 2000.0, 0.0, 0.0)),
+                   ('rear_axle', 'base_link', (0.0, 900.0, 0.0, 0.0)),
+                   ('front_right', 'front_right', (10.0, 0.0, 0.0, 0.0)),
+                   ('rear_right', 'rear_right', (-20.0, 0.0, 0.0, 0.0))]
+    assert observed_wrenches('base_link', wheels, nan, 1.0, 5.0, nan, nan, (nan,) * 4) == []
