@@ -157,9 +157,12 @@ def test_a_missing_yaw_inertia_stops_the_axle_forces_and_is_said_once(system, tm
         assert vehicle and all(values[3] == 0.0 for *_, values in vehicle)  # no I_z r'
         assert live(probe, 'rear_left')
         probe.diagnostics.clear()
-        assert spin_until(feeder.executor, lambda: probe.diagnostics, 5.0)
-        (status,) = probe.diagnostics[-1].status
-        values = {kv.key: kv.value for kv in status.values}
+
+        def estimator_status():  # the pipeline's force node reports on /diagnostics too
+            return [status for array in probe.diagnostics for status in array.status
+                    if status.name == 'tire_slip_estimator']
+        assert spin_until(feeder.executor, estimator_status, 5.0)
+        values = {kv.key: kv.value for kv in estimator_status()[-1].values}
         assert values['observed_force'] == node.counters.unobserved
     finally:
         node.set_parameters([Parameter('vehicle.yaw_inertia', value=2700.0)])
