@@ -4,7 +4,11 @@ The slip estimator node: a car's standard topics in, the force node's per-wheel 
 Subscribes (relative names, remappable) ``joint_states`` (sensor_msgs/JointState),
 ``imu`` (sensor_msgs/Imu) and ``odom`` (nav_msgs/Odometry), and publishes for each wheel W
 of ``wheels`` ``W/load``, ``W/velocity`` and ``W/slip``, in that order, stamped with the
-joint_states stamp: exactly the inputs ``tire_force_node`` takes.
+joint_states stamp: exactly the inputs ``tire_force_node`` takes. It also publishes the
+forces observed from the car's motion, ``vehicle``, ``front_axle``, ``rear_axle`` and
+``W/observed_force``, where their parameters are given
+(:mod:`tire_force_node.node.observed_publisher`: the offline tool's equations with a causal
+differentiator, and its message fields).
 
 Inputs are aligned by header stamp, not by arrival
 (:class:`tire_force_node.estimation.alignment.LiveAligner`): a joint_states message waits
@@ -66,6 +70,7 @@ from tire_force_node.node.diagnostics import Throttle
 from tire_force_node.node.estimator_diagnostics import EstimatorCounters, status
 from tire_force_node.node.estimator_parameters import descriptor
 from tire_force_node.node.force_markers import arrows
+from tire_force_node.node.observed_publisher import ObservedPublisher
 from tire_force_node.node.pair_parameter_service import estimator_services
 from tire_force_node.node.raw_endpoints import (MAX_SENSOR_BYTES, NO_PUBLISHER_EVENTS,
                                                 NO_SUBSCRIPTION_EVENTS, qos_profile,
@@ -130,14 +135,16 @@ class SlipEstimator(Node):
         config = self._config
         self._reader = JointReader(config)
         self._motion = BodyMotion(config)
+        self._observed = ObservedPublisher(self, OUTPUT_QOS)
         self._aligner: LiveAligner = LiveAligner(
             SampleBuffer(_ns(config['imu_timeout']), vehicle.IMU_WIDTH),
             SampleBuffer(_ns(config['odom_timeout']), vehicle.ODOM_WIDTH,
                          config['odom_alignment'] == 'latest'),
             config['max_wait'])
         self.counters = EstimatorCounters(airborne=dict.fromkeys(wheels, 0))
-        self._reported = self.counters.snapshot()
         self._throttle = Throttle(LOG_THROTTLE_S)
+        self._configure_observed(config)
+        self._reported = self.counters.snapshot()
         self._outputs = {wheel: [self.create_publisher(msg_type, f'{wheel}/{kind}', OUTPUT_QOS,
                                                        event_callbacks=NO_PUBLISHER_EVENTS)
                                  for kind, msg_type in (('load', WrenchStamped),
@@ -215,10 +222,18 @@ class SlipEstimator(Node):
         config = self._config = prepared[1]
         self._reader = JointReader(config)
         self._motion = BodyMotion(config)  # a new set starts the observers afresh
+        self._configure_observed(config)
         self._aligner.imu.timeout_ns = _ns(config['imu_timeout'])
         self._aligner.odom.timeout_ns = _ns(config['odom_timeout'])
         self._aligner.odom.causal = config['odom_alignment'] == 'latest'
         self._aligner.max_wait_s = config['max_wait']
+
+    def _configure_observed(self, config: EstimatorConfig) -> None:
+        """Start the observed forces of ``config``; say once what its parameters leave out."""
+        text = self._observed.configure(config)
+        if text and text != self.counters.unobserved:
+            self.get_logger().warning(f'observed forces: {text}')
+        self.counters.unobserved = text
 
     # Inputs -----------------------------------------------------------------------------
 
@@ -283,7 +298,8 @@ class SlipEstimator(Node):
                           f'({dropped} waiting joint_states)')
         self.counters.missed_joint_states = self._joint_stamps.missed
         joints = self._reader.read(names, velocity, position)
-        self._aligner.push(stamp, self._now_s(), (self._config, joints))
+        effort = self._reader.efforts(names, msg.effort)
+        self._aligner.push(stamp, self._now_s(), (self._config, joints, effort))
         self._release()
 
     def _now_s(self) -> float:
@@ -304,7 +320,7 @@ class SlipEstimator(Node):
             self._wait_timer.reset()
 
     def _answer(self, item: Released) -> None:
-        config, joints = item.payload
+        config, joints, effort = item.payload
         at = _stamp_text(item.stamp_ns)
         if item.waited_out:
             self._problem('waited_out', f'joint_states at {at} waited max_wait '
@@ -321,15 +337,18 @@ class SlipEstimator(Node):
         if joints.missing:
             self._problem('missing_joints', f'joint_states at {at}: missing '
                           f'{", ".join(joints.missing)}: no output for its wheel')
-        self._publish(config, item, joints)
+        self._publish(config, item, joints, effort)
 
-    def _publish(self, config: EstimatorConfig, item: Released, joints: WheelJoints) -> None:
+    def _publish(self, config: EstimatorConfig, item: Released, joints: WheelJoints,
+                 effort: np.ndarray) -> None:
         stamp = item.stamp_ns
         if self._motion.config is not config:  # a message of the set before the last one
             self._motion = BodyMotion(config)
-        result = estimate(config, aligned_inputs(
-            self._motion, np.array([stamp], dtype=np.int64), joints.velocity[None],
-            joints.steering[None], item.imu[None], item.odom[None]))
+            self._configure_observed(config)
+        inputs = aligned_inputs(self._motion, np.array([stamp], dtype=np.int64),
+                                joints.velocity[None], joints.steering[None], item.imu[None],
+                                item.odom[None])
+        result = estimate(config, inputs)
         cycle = [(wheel, float(result.slip_ratio[0, w]), float(result.slip_angle[0, w]),
                   float(result.camber[0, w]), float(result.normal_load[0, w]),
                   float(result.speed[0, w]))
@@ -346,6 +365,7 @@ class SlipEstimator(Node):
             load.publish(conversion.load_cdr(stamp, wheel, normal_load))
             velocity.publish(conversion.speed_cdr(stamp, wheel, speed))
             slip.publish(conversion.slip_cdr(stamp, wheel, kappa, alpha, camber))
+        self._observed.publish(stamp, inputs, effort, result.normal_load, joints.usable)
         self._steering[stamp] = joints.steering
         while len(self._steering) > STEERING_KEPT:
             self._steering.popitem(last=False)
@@ -399,6 +419,10 @@ Topics, relative to the node's namespace (remap with -r joint_states:=/my/joints
   out W/load         geometry_msgs/WrenchStamped, wrench.force.z = normal load (N)
   out W/velocity     geometry_msgs/TwistStamped, twist.linear.x = wheel-plane speed (m/s)
   out W/slip         geometry_msgs/Vector3Stamped: slip ratio, slip angle (rad), camber (rad)
+  out vehicle/observed_force, front_axle/observed_force, rear_axle/observed_force,
+      W/observed_force
+                     geometry_msgs/WrenchStamped: forces observed from the motion
+                     (docs/estimation.md), where their parameters are given
   out markers        visualization_msgs/MarkerArray of W/force arrows (publish_markers)
   out /diagnostics   diagnostic_msgs/DiagnosticArray at 1 Hz
 Outputs carry the joint_states stamp; IMU and odometry are taken at that stamp."""
