@@ -96,6 +96,36 @@ def test_launch_file_starts_both_nodes_with_the_pair_file(tmp_path):
         assert message_package in depends
 
 
+def test_launching_again_leaves_no_new_copy_of_the_params_file(tmp_path, monkeypatch):
+    from tire_force_node.common import launch_arguments
+    written = tmp_path / 'rewritten'
+    monkeypatch.setattr(launch_arguments, 'REWRITTEN_DIR', str(written))
+    (tmp_path / 'config').mkdir()
+    (tmp_path / 'config' / 'vehicle_pair.yaml').write_text(PAIR.read_text())
+    mine = tmp_path / 'my_car.yaml'
+    mine.write_text(PAIR.read_text().replace('vehicle.mass: 1600.0', 'vehicle.mass: 1234.0'))
+
+    def launch(**values):
+        entities = run_launch_file(LAUNCH, tmp_path)
+        return {n.kwargs['parameters'][0] for n in opaque_entities(entities, **values)}
+
+    (first,) = launch()
+    assert launch() == {first} == launch(pipeline='true')  # the same copy, reused
+    assert sorted(p.name for p in written.iterdir()) == [Path(first).name]
+    (other,) = launch(params_file=str(mine))
+    assert other != first and yaml.safe_load(open(other))['/**/tire_slip_estimator'][
+        'ros__parameters']['vehicle.mass'] == 1234.0
+    for _ in range(3):
+        assert launch(params_file=str(mine)) == {other}
+    assert len(list(written.iterdir())) == 2  # one per content, however often launched
+    # A copy of that name with other content (cut short, edited) is written anew.
+    Path(first).write_text('/**/tire_slip_estimator: {}\n')
+    assert launch() == {first}
+    assert yaml.safe_load(open(first))['/**/tire_force_node'] == \
+        yaml.safe_load(PAIR.read_text())['tire_force_node']
+    assert len(list(written.iterdir())) == 2
+
+
 @pytest.mark.ros
 def test_nodes_in_a_namespace_take_their_sections_of_the_rewritten_file(tmp_path):
     import rclpy

@@ -8,10 +8,12 @@ rewrite that makes a params file's node sections apply under a ``namespace``.
 
 from __future__ import annotations
 
+import hashlib
 import os
 import tempfile
 from typing import List, Tuple
 
+from tire_force_node.common.atomic_write import atomic_path
 import yaml
 
 Argument = Tuple[str, str, str]
@@ -41,6 +43,11 @@ def any_namespace_params(path: str, directory: str) -> str:
     of that name in the root namespace, so with ``namespace:=car1`` rcl would silently skip
     it. The copy (written in ``directory``) keys each such section ``/**/NAME:``, as ROS's
     own wildcard syntax does; keys already starting with ``/`` are kept as they are.
+
+    The copy is named by its content (``params_<sha256 prefix>.yaml``) and written once
+    (atomically, so two launches at once never see half a file): launching again with the
+    same file reuses it, so the copies do not pile up however often the pair is launched
+    (one per distinct content, nothing to clean up on exit, which a killed launch would skip).
     """
     with open(path, encoding='utf-8') as stream:
         document = yaml.safe_load(stream)
@@ -48,8 +55,15 @@ def any_namespace_params(path: str, directory: str) -> str:
         return path  # nothing to rewrite (or not a params file: the node says what is wrong)
     rewritten = {key if str(key).startswith('/') else f'/**/{key}': value
                  for key, value in document.items()}
-    os.makedirs(directory, exist_ok=True)
-    handle, copy = tempfile.mkstemp(prefix='params_', suffix='.yaml', dir=directory)
-    with os.fdopen(handle, 'w', encoding='utf-8') as stream:
-        yaml.safe_dump(rewritten, stream, sort_keys=False)
+    text = yaml.safe_dump(rewritten, sort_keys=False)
+    copy = os.path.join(directory,
+                        f'params_{hashlib.sha256(text.encode()).hexdigest()[:16]}.yaml')
+    try:
+        with open(copy, encoding='utf-8') as stream:
+            if stream.read() == text:
+                return copy  # written by an earlier launch of the same content
+    except OSError:
+        pass  # not written yet (or unreadable: written anew below)
+    with atomic_path(copy) as tmp:
+        tmp.write_text(text, encoding='utf-8')
     return copy

@@ -1,0 +1,247 @@
+"""
+Recent loads and speeds of one wheel, and the rule that pairs a slip with them.
+
+Pure Python (no ROS), so the pairing rule is tested on its own. Times are integer
+nanoseconds: header stamps as sent, arrival times on the node's clock.
+
+Pairing rule (the same for loads and speeds, each with its own timeout): a slip is answered
+with the received sample of its own header stamp when there is one among the last
+``HISTORY`` received; otherwise with the one of the latest stamp not newer than the slip,
+if it is at most ``timeout_ns`` older; otherwise it has none (a slip without a load is
+stale; without a speed the node uses its ``speed`` parameter). When the slip or the latest
+sample is unstamped (stamp zero), the latest sample is used if their arrival times are at
+most ``timeout_ns`` apart.
+
+Slip and load come on two topics, so a slip can be taken before the load of its own stamp
+that was sent with it. :meth:`WheelInputs.due` says when that load (or speed) may still
+come, so the node holds the slip until it comes (or a newer one, or ``load_timeout``
+passes): when the next one is due by the slip's stamp. A stack whose loads come at a lower
+rate than its slips has a load due only at the slips of the loads' stamps, so its other
+slips never wait. A held slip whose own load never came (:meth:`WheelInputs.lost`: a gap
+in the loads' stamps where it was due) is dropped, never answered with a load of another
+cycle.
+
+Stamps of one stream come in order; one older than the latest received is a backwards
+time jump (a looped bag, a simulator reset): the samples newer than it are forgotten.
+
+Offline (a bag, each stream known whole) :func:`lost_in_order` asks :func:`sample_lost`
+the node's question with the history the node has when it decides a held slip; the offline
+pairing (``tire_force_node.bag.samples``) and the replay's expected answers call it, so a
+bag is paired as the node pairs it, lost loads included.
+"""
+
+from __future__ import annotations
+
+import bisect
+from collections import deque
+from dataclasses import dataclass
+from typing import Deque, Optional, Sequence
+
+#: Loads and speeds kept per wheel to find a slip's own stamp among.
+HISTORY = 16
+#: Intervals a stream's period is estimated from (their median).
+PERIOD_INTERVALS = 4
+#: Periods after the latest sample at which the next one is awaited: the next, or the one
+#: after a dropped sample.
+DUE_PERIODS = (1, 2)
+
+
+@dataclass(frozen=True)
+class Sample:
+    """One received value: header stamp (ns, 0 = unstamped), arrival time (ns), value."""
+
+    stamp_ns: int
+    arrival_ns: int
+    value: float
+
+
+def pick(history: Deque[Sample], slip_stamp_ns: int, slip_arrival_ns: int,
+         timeout_ns: int) -> Optional[Sample]:
+    """Return the sample of ``history`` the pairing rule gives a slip, or ``None``."""
+    if not history:
+        return None
+    latest = history[-1]
+    if not slip_stamp_ns or not latest.stamp_ns:
+        return latest if abs(slip_arrival_ns - latest.arrival_ns) <= timeout_ns else None
+    best: Optional[Sample] = None
+    for sample in reversed(history):
+        if sample.stamp_ns == slip_stamp_ns:
+            return sample
+        if sample.stamp_ns < slip_stamp_ns and (best is None
+                                                or sample.stamp_ns > best.stamp_ns):
+            best = sample
+    if best is None or slip_stamp_ns - best.stamp_ns > timeout_ns:
+        return None
+    return best
+
+
+class WheelInputs:
+    """The normal loads (N) and wheel-plane speeds (m/s) received lately for one wheel."""
+
+    def __init__(self) -> None:
+        """Start with no load and no speed received."""
+        self.loads: Deque[Sample] = deque(maxlen=HISTORY)
+        self.speeds: Deque[Sample] = deque(maxlen=HISTORY)
+
+    @property
+    def load(self) -> Optional[Sample]:
+        """Return the latest load received, or ``None``."""
+        return self.loads[-1] if self.loads else None
+
+    @property
+    def speed(self) -> Optional[Sample]:
+        """Return the latest speed received, or ``None``."""
+        return self.speeds[-1] if self.speeds else None
+
+    def set_load(self, stamp_ns: int, arrival_ns: int, normal_load: float) -> bool:
+        """Keep a newly received normal load Fz, N; return True after a time jump back."""
+        return _append(self.loads, Sample(stamp_ns, arrival_ns, normal_load))
+
+    def set_speed(self, stamp_ns: int, arrival_ns: int, speed: float) -> bool:
+        """Keep a newly received wheel-plane speed u, m/s; return True after a jump back."""
+        return _append(self.speeds, Sample(stamp_ns, arrival_ns, speed))
+
+    def forget_after(self, stamp_ns: int) -> None:
+        """Forget the loads and speeds stamped after ``stamp_ns`` (a time jump back)."""
+        for history in (self.loads, self.speeds):
+            _forget_after(history, stamp_ns)
+
+    def lost(self, slip_stamp_ns: int, previous_slip_ns: int) -> bool:
+        """
+        Say whether the slip's own load or speed was lost on the way (a held slip's).
+
+        ``previous_slip_ns`` as for :meth:`due`; see :func:`sample_lost`.
+        """
+        return (sample_lost(self.loads, slip_stamp_ns, previous_slip_ns)
+                or sample_lost(self.speeds, slip_stamp_ns, previous_slip_ns))
+
+    def fresh_load(self, slip_stamp_ns: int, slip_arrival_ns: int,
+                   timeout_ns: int) -> Optional[float]:
+        """Return the load (N) the pairing rule gives this slip, or ``None`` (stale)."""
+        return _value(pick(self.loads, slip_stamp_ns, slip_arrival_ns, timeout_ns))
+
+    def fresh_speed(self, slip_stamp_ns: int, slip_arrival_ns: int,
+                    timeout_ns: int) -> Optional[float]:
+        """Return the speed (m/s) the pairing rule gives this slip, or ``None``."""
+        return _value(pick(self.speeds, slip_stamp_ns, slip_arrival_ns, timeout_ns))
+
+    def due(self, slip_stamp_ns: int, previous_slip_ns: int) -> bool:
+        """
+        Say whether a load or a speed of the slip's own stamp may still come (so wait).
+
+        ``previous_slip_ns``: stamp of the wheel's previous slip, 0 if none. See
+        :func:`sample_due`; with no speed received yet none is awaited (the velocity topic
+        is optional), with no load yet one is.
+        """
+        return (sample_due(self.loads, slip_stamp_ns, previous_slip_ns, True)
+                or sample_due(self.speeds, slip_stamp_ns, previous_slip_ns, False))
+
+
+def sample_due(history: Deque[Sample], slip_stamp_ns: int, previous_slip_ns: int,
+               when_empty: bool) -> bool:
+    """
+    Say whether a sample of the slip's own stamp may still come into ``history``.
+
+    No for an unstamped slip, when that sample is here, or when a newer one is (samples
+    come in stamp order). Else yes when one is due at the slip's stamp: the latest
+    sample's stamp plus one or two periods (``DUE_PERIODS``: the next sample, or the one
+    after a dropped one), within half the shorter of the samples' and the slips' periods
+    for jitter: one slip per due sample. The period is the median of the last
+    ``PERIOD_INTERVALS`` intervals, the lower one of an even count (neither a dropped
+    sample nor a late one moves it much). So the slips between the samples of a slower
+    stream never wait, nor, after two periods, those of a stream that stopped. While the
+    period is not known (``PERIOD_INTERVALS`` intervals or fewer): yes; ``when_empty``
+    with no sample at all.
+    """
+    if not slip_stamp_ns:
+        return False
+    if not history:
+        return when_empty
+    latest = history[-1]
+    if not latest.stamp_ns or latest.stamp_ns >= slip_stamp_ns:
+        return False
+    if any(sample.stamp_ns == slip_stamp_ns for sample in history):
+        return False
+    period = stream_period(history)
+    if period <= 0:
+        return True  # the period is not known yet
+    slip_period = slip_stamp_ns - previous_slip_ns if previous_slip_ns else period
+    if slip_period <= 0:
+        slip_period = period
+    tolerance = min(period, slip_period) // 2
+    offset = slip_stamp_ns - latest.stamp_ns
+    return any(abs(offset - n * period) <= tolerance for n in DUE_PERIODS)
+
+
+def stream_period(history: Deque[Sample]) -> int:
+    """
+    Return a stream's period (ns), 0 while not known.
+
+    The lower median of its last ``PERIOD_INTERVALS`` positive intervals; not known with
+    ``PERIOD_INTERVALS`` intervals or fewer.
+    """
+    if len(history) <= PERIOD_INTERVALS:
+        return 0
+    recent = [history[i].stamp_ns - history[i - 1].stamp_ns
+              for i in range(len(history) - PERIOD_INTERVALS, len(history))]
+    positive = sorted(d for d in recent if d > 0)
+    return positive[(len(positive) - 1) // 2] if positive else 0
+
+
+def sample_lost(history: Deque[Sample], slip_stamp_ns: int, previous_slip_ns: int) -> bool:
+    """
+    Say whether the sample a held slip was waiting for was lost on the way.
+
+    Of the samples before the slip's stamp the latest, ``before``, is the pairing rule's
+    answer unless the one after it was due at the slip's stamp (:func:`sample_due` on the
+    samples up to ``before``) and did not come: none came after ``before``, or the first
+    that did is more than 1.5 periods after it (a gap in the stamps). Then the slip has no
+    sample of its own cycle and must not be answered with ``before``. Never for a slip with
+    a sample of its own stamp, nor while the stream's period is not known.
+    """
+    period = stream_period(history)
+    if not slip_stamp_ns or period <= 0:
+        return False
+    if any(sample.stamp_ns == slip_stamp_ns for sample in history):
+        return False
+    earlier = deque(sample for sample in history if sample.stamp_ns < slip_stamp_ns)
+    if not earlier or stream_period(earlier) <= 0 or \
+            not sample_due(earlier, slip_stamp_ns, previous_slip_ns, False):
+        return False
+    before = earlier[-1]
+    after = min((s.stamp_ns for s in history if s.stamp_ns > slip_stamp_ns), default=None)
+    return after is None or 2 * (after - before.stamp_ns) > 3 * period
+
+
+def lost_in_order(stamps: Sequence[int], slip_stamp_ns: int, previous_slip_ns: int) -> bool:
+    """
+    Say whether the node drops this slip as unpaired for this stream, known whole (a bag).
+
+    ``stamps`` (ns, sorted): every sample of one wheel's load (or speed) stream;
+    ``previous_slip_ns``: the stamp of the wheel's slip before, 0 if none. Sent in stamp
+    order, the node decides a held slip when the first sample stamped after it comes (or
+    at ``load_timeout`` when none does), with the last ``HISTORY`` samples up to that one:
+    :func:`sample_lost` is asked with that history.
+    """
+    after = bisect.bisect_right(stamps, slip_stamp_ns)
+    window = stamps[max(0, after + 1 - HISTORY):after + 1]
+    return sample_lost(deque(Sample(int(stamp), 0, 0.0) for stamp in window),
+                       slip_stamp_ns, previous_slip_ns)
+
+
+def _append(history: Deque[Sample], sample: Sample) -> bool:
+    jumped = bool(history) and 0 < sample.stamp_ns < history[-1].stamp_ns
+    if jumped:
+        _forget_after(history, sample.stamp_ns)
+    history.append(sample)
+    return jumped
+
+
+def _forget_after(history: Deque[Sample], stamp_ns: int) -> None:
+    kept = [sample for sample in history if sample.stamp_ns <= stamp_ns]
+    history.clear()
+    history.extend(kept)
+
+
+def _value(sample: Optional[Sample]) -> Optional[float]:
+    return None if sample is None else sample.value
