@@ -4,19 +4,36 @@ One input stream's stamps watched for what the node never saw: gaps and jumps ba
 Pure Python (no ROS). A stream from one publisher comes in stamp order at a steady rate;
 under load a best-effort input loses messages on the way, which no callback sees. They
 show as gaps: an interval of more than 1.5 periods between two stamps received means
-``round(interval / period) - 1`` messages missed (the period is the lower median of the
-last ``PERIOD_INTERVALS`` intervals, as :func:`tire_force_node.node.wheel_inputs.stream_period`
-reads it). A stamp older than the previous one is a backwards time jump (a looped bag, a
-simulator reset, ``/clock`` restarting): the node resets what it holds from the old time.
+``round(interval / period) - 1`` messages missed.
+
+The period is read from the intervals received, which under heavy loss are mostly gaps
+themselves (at a third received, most are 2, 3 or more periods): so not their median, which
+then reads a gap as the period and counts nothing, but their shortest. It is the mean of the
+last ``WINDOW`` intervals that are up to 1.5 times the shortest of them (stamp jitter up to
+a tenth of the period averaged out), known after ``PERIOD_INTERVALS`` intervals; the gaps among those first
+intervals are counted once it is known. A stream that speeds up is followed at its first
+shorter interval; one that slows down reads as losing messages until ``WINDOW`` intervals of
+its new rate have come. A stamp older than the previous one is a backwards time jump (a
+looped bag, a simulator reset, ``/clock`` restarting): counted, the node resets what it
+holds from the old time; the period is kept (the same stream, the same rate).
+
+What it cannot count: messages lost before the first stamp received or after the last one;
+a stream that speeds up and loses its first message at the new rate (that gap is one period
+of the old rate); a message lost at a time jump (the intervals across it are not known).
 """
 
 from __future__ import annotations
 
 from collections import deque
-from typing import Deque
+from typing import Deque, List
 
-#: Intervals the period is estimated from (their lower median).
+#: Intervals received before the period is known (their gaps counted then).
 PERIOD_INTERVALS = 4
+#: Latest intervals the period is read from.
+WINDOW = 16
+#: Intervals up to (1 + JITTER) times the shortest are one period (averaged for the period):
+#: the same 1.5 periods that bound a gap.
+JITTER = 0.5
 
 
 class StampGaps:
@@ -27,18 +44,21 @@ class StampGaps:
         self.previous_ns = 0
         self.missed = 0
         self.jumps = 0
-        self._intervals: Deque[int] = deque(maxlen=PERIOD_INTERVALS)
+        self._intervals: Deque[int] = deque(maxlen=WINDOW)
+        # Intervals received before the period was known: counted when it is.
+        self._uncounted: List[int] = []
 
     def period_ns(self) -> int:
         """Return the stream's period (ns), 0 while fewer than PERIOD_INTERVALS intervals."""
         if len(self._intervals) < PERIOD_INTERVALS:
             return 0
-        ordered = sorted(self._intervals)
-        return ordered[(len(ordered) - 1) // 2]
+        shortest = min(self._intervals)
+        near = [d for d in self._intervals if d <= shortest * (1.0 + JITTER)]
+        return int(round(sum(near) / len(near)))
 
     def see(self, stamp_ns: int) -> bool:
         """
-        Take a received stamp; return True when it jumped back in time (then start over).
+        Take a received stamp; return True when it jumped back in time.
 
         Unstamped messages (0) and repeats of the previous stamp are left out.
         """
@@ -49,13 +69,20 @@ class StampGaps:
             return False
         if stamp_ns < previous:
             self.jumps += 1
-            self._intervals.clear()
             return True
-        interval = stamp_ns - previous
+        self._intervals.append(stamp_ns - previous)
         period = self.period_ns()
-        if period and 2 * interval > 3 * period:
-            self.missed += int(round(interval / period)) - 1
-        # Gaps count too, so a stream that slows down is followed; the lower median keeps
-        # a single loss from stretching the period.
-        self._intervals.append(interval)
+        if not period:
+            self._uncounted.append(stamp_ns - previous)
+            return False
+        self.missed += sum(missed_in(interval, period)
+                           for interval in [*self._uncounted, stamp_ns - previous])
+        self._uncounted.clear()
         return False
+
+
+def missed_in(interval_ns: int, period_ns: int) -> int:
+    """Return the messages missed in an interval between two received: 0 up to 1.5 periods."""
+    if 2 * interval_ns <= 3 * period_ns:
+        return 0
+    return int(round(interval_ns / period_ns)) - 1
