@@ -15,7 +15,7 @@ from tire_force_node.common.param_file import write_params_file
 from tire_force_node.comparison import compare
 from tire_force_node.messages.conversion import build_wrench_stamped
 from tire_force_node.models import make_model
-from tire_force_node.node.wheel_inputs import WheelInputs
+from tire_force_node.messages.pairing import WheelInputs
 
 # (kappa, alpha rad, Fz N, u m/s or None): small slips (linear), past the peak, cornering.
 SAMPLES = [(0.0, 0.0, 4000.0, 20.0), (-0.005, 0.0, 4000.0, None), (-0.3, 0.0, 6000.0, 10.0),
@@ -268,22 +268,41 @@ def test_pairing_follows_the_nodes_rule():
     velocities = _topic(velocity_stamps, speed=rng.uniform(5, 30, 20))
     samples = pair_inputs('w', slips, loads, velocities, load_timeout_s=0.1,
                           default_speed=15.0, velocity_timeout_s=0.1)
-    # The node's own state machine, fed in stamp order (loads and speeds before slips).
+    # The node's own state machine, fed in stamp order (loads and speeds before slips): a
+    # slip whose own load or speed is due is held until a newer one comes, then dropped if
+    # that one was lost (unpaired), else paired.
     events = sorted([(s, 0, 'load', i) for i, s in enumerate(load_stamps)]
                     + [(s, 1, 'velocity', i) for i, s in enumerate(velocity_stamps)]
                     + [(s, 2, 'slip', i) for i, s in enumerate(slip_stamps)])
-    state, expected = WheelInputs(), []
+    state, expected, held, unpaired, previous = WheelInputs(), [], [], 0, 0
+    timeouts = (NS // 10, NS // 10)
+
+    def release(stamp, before):
+        nonlocal unpaired
+        if state.lost(stamp, before, *timeouts):
+            unpaired += 1
+            return
+        fz = state.fresh_load(stamp, 0, NS // 10)
+        if fz is not None:
+            u = state.fresh_speed(stamp, 0, NS // 10)
+            expected.append((stamp, fz, 15.0 if u is None else u))
+
     for stamp, _, kind, i in events:
+        stamp = int(stamp)
         if kind == 'load':
-            state.set_load(int(stamp), 0, loads.values['normal_load'][i])
+            state.set_load(stamp, 0, loads.values['normal_load'][i])
         elif kind == 'velocity':
-            state.set_speed(int(stamp), 0, velocities.values['speed'][i])
+            state.set_speed(stamp, 0, velocities.values['speed'][i])
         else:
-            fz = state.fresh_load(int(stamp), 0, NS // 10)
-            if fz is not None:
-                u = state.fresh_speed(int(stamp), 0, NS // 10)
-                expected.append((int(stamp), fz, 15.0 if u is None else u))
-    assert len(samples) == len(expected) and samples.stale == 300 - len(expected) > 0
+            held.append((stamp, previous))
+            previous = stamp
+        while held and not state.due(*held[0], *timeouts):
+            release(*held.pop(0))
+    for stamp, before in held:
+        release(stamp, before)
+    assert len(samples) == len(expected) and samples.stale + samples.unpaired == \
+        300 - len(expected) and samples.stale > 0
+    assert samples.unpaired == unpaired
     assert np.array_equal(samples.stamp, [e[0] for e in expected])
     assert np.array_equal(samples.normal_load, [e[1] for e in expected])
     assert np.array_equal(samples.speed, [e[2] for e in expected])

@@ -17,7 +17,7 @@ ALLOWED = {
     'bag': {'bag', 'common', 'messages'},
     'simulation': {'simulation', 'bag', 'messages', 'models', 'paper'},
     'comparison': {'comparison', 'bag', 'common', 'messages', 'models', 'paper'},
-    'replay': {'replay', 'bag', 'common', 'messages', 'models', 'node'},
+    'replay': {'replay', 'bag', 'common', 'messages', 'models'},
     'calibration': {'calibration', 'estimation', 'common', 'models'},
     'car_logs': {'car_logs', 'bag', 'calibration', 'common', 'estimation', 'messages',
                  'models', 'simulation'},

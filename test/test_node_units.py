@@ -21,7 +21,7 @@ from tire_force_node.node.parameters import (check_wheels, DEFAULT_WHEELS, frame
                                              model_parameter_descriptor, model_range_text,
                                              MODEL_VALUE_LIMIT, NODE_SETTINGS, ParameterTable,
                                              setting_descriptor)
-from tire_force_node.node.wheel_inputs import WheelInputs
+from tire_force_node.messages.pairing import WheelInputs
 import yaml
 
 ROOT = Path(__file__).resolve().parents[1]

@@ -1,7 +1,7 @@
 """
 A slip meets the load of its own stamp: the pairing rule, the node's wait, the replay.
 
-The rule is pure Python (``node.wheel_inputs``); the offline pairing (``bag.samples``) must
+The rule is pure Python (``messages.pairing``); the offline pairing (``bag.samples``) must
 give the same sample for every slip; the node holds a slip whose own load is due and was
 taken after it; ``tire_force_replay`` counts the slips that met a load of another stamp.
 """
@@ -15,11 +15,13 @@ import numpy as np
 import pytest
 from tire_force_node.bag.decode import TopicData
 from tire_force_node.bag.samples import pair_inputs
-from tire_force_node.node.wheel_inputs import HISTORY, PERIOD_INTERVALS, WheelInputs
+from tire_force_node.messages.pairing import HISTORY, PERIOD_INTERVALS, WheelInputs
 from tire_force_node.replay import replay
 
 MS = 1_000_000
 T0 = 100 * NS
+#: The node's default load_timeout and velocity_timeout, ns.
+TIMEOUTS = (NS // 10, NS // 2)
 
 
 # The rule --------------------------------------------------------------------------------
@@ -47,38 +49,43 @@ def test_a_load_is_due_only_at_the_slips_of_the_loads_stamps():
     inputs = WheelInputs()
     for k in range(-PERIOD_INTERVALS, 2):  # the period is known after a few loads
         inputs.set_load(T0 + k * 10 * MS, 0, 4000.0)
-    assert inputs.due(T0 + 20 * MS, T0 + 10 * MS)
-    assert not inputs.due(T0 + 10 * MS, T0)  # here already
-    assert not inputs.due(T0 + 5 * MS, T0)  # a newer load is here: none will come
-    assert not inputs.due(0, 0)  # unstamped: by arrival, nothing to wait for
+    assert inputs.due(T0 + 20 * MS, T0 + 10 * MS, *TIMEOUTS)
+    assert not inputs.due(T0 + 10 * MS, T0, *TIMEOUTS)  # here already
+    assert not inputs.due(T0 + 5 * MS, T0, *TIMEOUTS)  # a newer load is here: none will come
+    assert not inputs.due(0, 0, *TIMEOUTS)  # unstamped: by arrival, nothing to wait for
     # Before the period is known every slip without a newer load waits.
     start = WheelInputs()
     start.set_load(T0, 0, 4000.0)
-    assert start.due(T0 + 20 * MS, T0 + 10 * MS)
+    assert start.due(T0 + 20 * MS, T0 + 10 * MS, *TIMEOUTS)
     # Loads at 10 Hz, slips at 100 Hz: only the slip of the next load's stamp waits.
     slow = WheelInputs()
     for k in range(-PERIOD_INTERVALS, 2):
         slow.set_load(T0 + k * 100 * MS, 0, 4000.0)
     # While none comes: the slip of the one after (a dropped load), then none (stopped).
+    # While none comes: the slips of the next two loads' stamps, and of any later one due
+    # within load_timeout, however many in a row were lost on the way (0.35 s: three),
+    # then none (the latest is too old: stale).
     waits = [k for k in range(11, 60)
-             if slow.due(T0 + k * 10 * MS, T0 + (k - 1) * 10 * MS)]
-    assert waits == [20, 30]
+             if slow.due(T0 + k * 10 * MS, T0 + (k - 1) * 10 * MS, 350 * MS, NS // 2)]
+    assert waits == [20, 30, 40]
+    assert [k for k in range(11, 60)
+            if slow.due(T0 + k * 10 * MS, T0 + (k - 1) * 10 * MS, *TIMEOUTS)] == [20, 30]
     # With 1 ms of jitter on the load stamps the due slip still waits, its neighbours not.
     jitter = WheelInputs()
     for k in range(-PERIOD_INTERVALS, 1):
         jitter.set_load(T0 + k * 100 * MS, 0, 4000.0)
     jitter.set_load(T0 + 101 * MS, 0, 4000.0)
     assert [k for k in range(12, 25)
-            if jitter.due(T0 + k * 10 * MS, T0 + (k - 1) * 10 * MS)] == [20]
+            if jitter.due(T0 + k * 10 * MS, T0 + (k - 1) * 10 * MS, *TIMEOUTS)] == [20]
     # No speed received: none is awaited (W/velocity is optional); speeds at 100 Hz are.
     own = WheelInputs()
     own.set_load(T0, 0, 4000.0)
     own.set_load(T0 + 10 * MS, 0, 4000.0)
-    assert not own.due(T0 + 10 * MS, T0)
+    assert not own.due(T0 + 10 * MS, T0, *TIMEOUTS)
     for k in range(-PERIOD_INTERVALS, 2):
         inputs.set_speed(T0 + k * 10 * MS, 0, 10.0)
     inputs.set_load(T0 + 20 * MS, 0, 4000.0)
-    assert inputs.due(T0 + 20 * MS, T0 + 10 * MS)  # its load is here, its speed is due
+    assert inputs.due(T0 + 20 * MS, T0 + 10 * MS, *TIMEOUTS)  # its load is here, its speed is due
 
 
 def _topic(stamps, **columns):
@@ -94,7 +101,8 @@ def test_offline_pairing_is_the_nodes_with_slips_taken_before_their_loads(load_e
     Slips at 100 Hz with 2 ms of stamp jitter, loads at every ``load_every``-th slip stamp
     (a few dropped), speeds at every other. Each slip reaches the node before its load and
     speed, as a race of the two topics can deliver them: a slip whose load is due is held
-    until that load comes (the node's bounded wait), the others are answered at once.
+    until that load comes (the node's bounded wait), the others are answered at once; a held
+    slip whose own load never came is dropped (unpaired), as the node drops it.
     """
     rng = np.random.default_rng(load_every)
     count = 300
@@ -108,10 +116,14 @@ def test_offline_pairing_is_the_nodes_with_slips_taken_before_their_loads(load_e
                           _topic(stamps[with_load], normal_load=fz[with_load]),
                           _topic(stamps[with_speed], speed=u[with_speed]),
                           load_timeout_s=0.1, default_speed=15.0, velocity_timeout_s=0.05)
-    inputs, answers, held, waits = WheelInputs(), [], None, 0
+    inputs, answers, held, waits, unpaired = WheelInputs(), [], None, 0, []
+    timeouts = (NS // 10, 50 * MS)
     loads, speeds = set(with_load), set(with_speed)
 
-    def answer(stamp):
+    def answer(stamp, held_previous=None):
+        if held_previous is not None and inputs.lost(stamp, held_previous, *timeouts):
+            unpaired.append(stamp)  # the node's release of a held slip
+            return
         load = inputs.fresh_load(stamp, 0, NS // 10)
         if load is not None:
             speed = inputs.fresh_speed(stamp, 0, 50 * MS)
@@ -120,27 +132,28 @@ def test_offline_pairing_is_the_nodes_with_slips_taken_before_their_loads(load_e
     previous = 0
     for k in range(count):
         stamp = int(stamps[k])
-        if held is not None:  # its load did not come: answered at the next slip
-            answer(held)
+        if held is not None:  # its load did not come: decided at the next slip
+            answer(held, held_previous)
             held = None
-        if inputs.due(stamp, previous):
+        if inputs.due(stamp, previous, *timeouts):
             held, held_previous, waits = stamp, previous, waits + 1
         else:
             answer(stamp)
         previous = stamp
         if k in speeds:
             inputs.set_speed(stamp, 0, u[k])
-            if held is not None and not inputs.due(held, held_previous):
-                answer(held)
+            if held is not None and not inputs.due(held, held_previous, *timeouts):
+                answer(held, held_previous)
                 held = None
         if k in loads:
             inputs.set_load(stamp, 0, fz[k])
-            if held is not None and not inputs.due(held, held_previous):
-                answer(held)
+            if held is not None and not inputs.due(held, held_previous, *timeouts):
+                answer(held, held_previous)
                 held = None
     if held is not None:
-        answer(held)
+        answer(held, held_previous)
     assert waits > 0  # slips were held for their loads
+    assert samples.unpaired == len(unpaired) > 0  # the dropped loads' slips
     assert np.array_equal(samples.stamp, [a[0] for a in answers])
     assert np.array_equal(samples.normal_load, [a[1] for a in answers])
     assert np.array_equal(samples.speed, [a[2] for a in answers])

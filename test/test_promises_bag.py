@@ -122,7 +122,7 @@ def test_the_replay_predicts_stale_slips_with_the_nodes_inclusive_timeout():
               replay.Group(T0 + 50 * MS, [bad_load]),
               replay.Group(T0 + 100 * MS, [slips[0]]),
               replay.Group(T0 + 100 * MS + 1, [slips[1]])]
-    replay.expected_answers(groups, 0.1)
+    replay.expected_answers(groups, 0.1, 0.5)
     assert [(s.value is not None, s.stale) for s in slips] == [(True, False), (False, True)]
 
 

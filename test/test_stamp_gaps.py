@@ -6,6 +6,7 @@ Each case's count is worked out by hand: a stream of period P (here 10 ms) whose
 first and the last received that is not listed is one message missed.
 """
 
+import numpy as np
 import pytest
 from tire_force_node.node.stamp_gaps import missed_in, PERIOD_INTERVALS, StampGaps, WINDOW
 
@@ -52,15 +53,15 @@ def test_heavy_loss_a_third_received_every_one_never_seen_is_counted():
 def test_several_consecutive_losses_at_the_very_start_are_counted():
     # The period is not known before PERIOD_INTERVALS intervals: the gaps among the first
     # ones are counted once it is. 1, 2 lost (2); then 1 lost (1).
-    assert PERIOD_INTERVALS == 4
-    gaps, _ = watch(received([0, 3, 4, 5, 6, 7]))
+    assert PERIOD_INTERVALS == 8
+    gaps, _ = watch(received([0, 3, *range(4, 12)]))
     assert gaps.missed == 2
-    gaps, _ = watch(received([0, 1, 3, 4, 5, 6, 7]))
+    gaps, _ = watch(received([0, 1, 3, *range(4, 12)]))
     assert gaps.missed == 1
-    # Before the period is known nothing is counted yet; at the fourth interval all are.
-    gaps, _ = watch(received([0, 4, 5, 6]))
+    # Before the period is known nothing is counted yet; at the eighth interval all are.
+    gaps, _ = watch(received([0, 4, 5, 6, 7, 8, 9, 10]))
     assert gaps.missed == 0 and gaps.period_ns() == 0
-    gaps.see(T0 + 7 * P)
+    gaps.see(T0 + 11 * P)
     assert gaps.missed == 3 and gaps.period_ns() == P
 
 
@@ -96,6 +97,14 @@ def test_stamp_jitter_is_averaged_out_of_the_period():
     assert abs(gaps.period_ns() - P) < MS // 10
     shortest = min(b - a for a, b in zip(stamps, stamps[1:]))
     assert missed_in(stamps[ks.index(48)] - stamps[ks.index(39)], shortest) == 9
+
+
+def test_a_stream_at_no_steady_rate_is_counted_nothing():
+    # Intervals of 7 and 13 ms in turn: 13 ms is no whole number of 7 ms periods (the
+    # median, 7 ms, counted every 13 ms interval as one lost).
+    stamps = np.cumsum([T0] + [7 * MS, 13 * MS] * 50).tolist()
+    gaps, _ = watch(stamps)
+    assert (gaps.missed, gaps.period_ns()) == (0, 0)
 
 
 def test_unstamped_and_repeated_stamps_are_left_out():

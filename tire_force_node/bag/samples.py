@@ -1,13 +1,18 @@
 """
 Model inputs from a bag, paired the way the node pairs them.
 
-The node answers each slip message with its wheel's latest load and latest speed, stays
-silent when that load is more than ``load_timeout`` from the slip by header stamps, and
-uses its ``speed`` parameter when that speed is more than ``velocity_timeout`` from it
-(``tire_force_node.node.wheel_inputs``). Replayed in stamp order, the latest load and speed
-received before a slip are the last ones stamped at or before it, so offline:
+The node answers each slip message with its wheel's load and speed of its own stamp, else
+the latest older ones; it stays silent when that load is more than ``load_timeout`` from the
+slip by header stamps, and uses its ``speed`` parameter when that speed is more than
+``velocity_timeout`` from it; and it drops a slip whose own load or speed was due and never
+came, never answering it with another cycle's (``tire_force_node.messages.pairing``, the one
+rule). Replayed in stamp order, the latest load and speed received before a slip are the
+last ones stamped at or before it, so offline:
 
-* load: the last ``W/load`` stamped at or before the slip; none, or one more than
+* lost: a slip whose own ``W/load`` or ``W/velocity`` was due and is missing from the bag
+  (:func:`~tire_force_node.messages.pairing.lost_in_order`, the node's rule) is unpaired
+  (counted, no sample);
+* load: else the last ``W/load`` stamped at or before the slip; none, or one more than
   ``load_timeout`` older, makes the slip stale (counted, no sample);
 * speed: the last ``W/velocity`` stamped at or before the slip and at most
   ``velocity_timeout`` older, else the node's ``speed`` parameter.
@@ -21,11 +26,12 @@ stamp here all the same.)
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Optional
+from typing import Optional, Sequence, Tuple
 
 import numpy as np
 from tire_force_node.bag.decode import TopicData
 from tire_force_node.messages.conversion import NS_PER_S
+from tire_force_node.messages.pairing import lost_in_order
 
 
 @dataclass
@@ -41,6 +47,8 @@ class WheelSamples:
     speed: np.ndarray
     #: Slip messages without a fresh load (no sample).
     stale: int = 0
+    #: Slip messages whose own load or speed was due and is not in the bag (no sample).
+    unpaired: int = 0
 
     def __len__(self) -> int:
         """Return the number of samples."""
@@ -50,7 +58,8 @@ class WheelSamples:
         """Return the samples where ``mask`` is true."""
         return WheelSamples(self.wheel, self.stamp[mask], self.slip_ratio[mask],
                             self.slip_angle[mask], self.camber[mask],
-                            self.normal_load[mask], self.speed[mask], self.stale)
+                            self.normal_load[mask], self.speed[mask], self.stale,
+                            self.unpaired)
 
 
 def latest_at_or_before(stamps: np.ndarray, when: np.ndarray) -> np.ndarray:
@@ -70,7 +79,14 @@ def pair_inputs(wheel: str, slip: TopicData, load: TopicData,
     which = latest_at_or_before(load.stamp, slip.stamp)
     fresh = which >= 0
     fresh[fresh] = slip.stamp[fresh] - load.stamp[which[fresh]] <= _ns(load_timeout_s)
-    stamp = slip.stamp[fresh]
+    streams = [(load.stamp, _ns(load_timeout_s))]
+    if velocity is not None and len(velocity):
+        streams.append((velocity.stamp, _ns(velocity_timeout_s)))
+    # Decided first, as the node does: a lost one is unpaired, not stale.
+    lost = unpaired_slips(slip.stamp, streams)
+    stale = int(np.count_nonzero(~fresh & ~lost))
+    answered = fresh & ~lost
+    stamp = slip.stamp[answered]
     speed = np.full(stamp.size, float(default_speed))
     if velocity is not None and len(velocity):
         latest = latest_at_or_before(velocity.stamp, stamp)
@@ -79,9 +95,31 @@ def pair_inputs(wheel: str, slip: TopicData, load: TopicData,
                         <= _ns(velocity_timeout_s))
         speed[known] = velocity.values['speed'][latest[known]]
     return WheelSamples(
-        wheel, stamp, slip.values['slip_ratio'][fresh], slip.values['slip_angle'][fresh],
-        slip.values['camber'][fresh], load.values['normal_load'][which[fresh]], speed,
-        stale=int(np.count_nonzero(~fresh)))
+        wheel, stamp, slip.values['slip_ratio'][answered],
+        slip.values['slip_angle'][answered], slip.values['camber'][answered],
+        load.values['normal_load'][which[answered]], speed,
+        stale=stale, unpaired=int(np.count_nonzero(lost)))
+
+
+def unpaired_slips(slip_stamps: np.ndarray,
+                   streams: Sequence[Tuple[np.ndarray, int]]) -> np.ndarray:
+    """
+    Return which slips (sorted stamps, ns) the node drops as unpaired, by the node's rule.
+
+    ``streams``: the sorted stamps of the wheel's load and (if any) speed messages, each
+    with its timeout (ns). A slip with a sample of its own stamp is never lost in that
+    stream, so only the others are asked
+    (:func:`~tire_force_node.messages.pairing.lost_in_order`).
+    """
+    lost = np.zeros(slip_stamps.size, dtype=bool)
+    stamps = slip_stamps.tolist()
+    for stream, timeout_ns in streams:
+        own = match_stamps_of(slip_stamps, stream) >= 0
+        history = stream.tolist()
+        for k in np.flatnonzero(~own & ~lost).tolist():
+            lost[k] = lost_in_order(history, stamps[k], stamps[k - 1] if k else 0,
+                                    timeout_ns)
+    return lost
 
 
 def _ns(timeout_s: float) -> int:
@@ -91,10 +129,15 @@ def _ns(timeout_s: float) -> int:
 
 def match_stamps(samples: WheelSamples, other: TopicData) -> np.ndarray:
     """Return for each sample the index of ``other``'s message with the same stamp, or -1."""
-    position = np.searchsorted(other.stamp, samples.stamp, side='left')
-    inside = position < other.stamp.size
-    found = np.full(samples.stamp.size, -1, dtype=np.int64)
+    return match_stamps_of(samples.stamp, other.stamp)
+
+
+def match_stamps_of(stamps: np.ndarray, other: np.ndarray) -> np.ndarray:
+    """Return for each of ``stamps`` the index of the same stamp in sorted ``other``, or -1."""
+    position = np.searchsorted(other, stamps, side='left')
+    inside = position < other.size
+    found = np.full(stamps.size, -1, dtype=np.int64)
     hit = inside.copy()
-    hit[inside] = other.stamp[position[inside]] == samples.stamp[inside]
+    hit[inside] = other[position[inside]] == stamps[inside]
     found[hit] = position[hit]
     return found

@@ -441,6 +441,10 @@ def _notes(bag: BagInputs, reference: str) -> List[str]:
         if samples.stale:
             notes.append(f'{bag.path}: wheel {wheel}: {samples.stale} slip messages '
                          'without a fresh load (no sample, as the node would skip them)')
+        if samples.unpaired:
+            notes.append(f'{bag.path}: wheel {wheel}: {samples.unpaired} slip messages whose '
+                         'own load or speed is missing (no sample, as the node drops them '
+                         'unpaired)')
         if wheel in bag.reference:
             missing = int(np.count_nonzero(bag.reference[wheel][0] < 0))
             if missing:

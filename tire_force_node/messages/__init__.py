@@ -2,7 +2,9 @@
 ROS messages to and from numbers, shared by the node and the bag tools (never copied).
 
 ``conversion`` maps the node's message types to SI values and back (one sign convention,
-one set of checks); ``cdr`` reads and writes their plain CDR bytes. Pure Python and numpy:
+one set of checks); ``cdr`` reads and writes their plain CDR bytes; ``pairing`` is the node's
+rule that pairs a slip with its wheel's load and speed (and drops one whose own was lost),
+which the offline pairing and the replay's expected answers call too. Pure Python and numpy:
 no rclpy import, so the offline tools run without a ROS install.
 """
 

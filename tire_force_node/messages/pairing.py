@@ -15,11 +15,12 @@ most ``timeout_ns`` apart.
 Slip and load come on two topics, so a slip can be taken before the load of its own stamp
 that was sent with it. :meth:`WheelInputs.due` says when that load (or speed) may still
 come, so the node holds the slip until it comes (or a newer one, or ``load_timeout``
-passes): when the next one is due by the slip's stamp. A stack whose loads come at a lower
-rate than its slips has a load due only at the slips of the loads' stamps, so its other
-slips never wait. A held slip whose own load never came (:meth:`WheelInputs.lost`: a gap
-in the loads' stamps where it was due) is dropped, never answered with a load of another
-cycle.
+passes): when one is due by the slip's stamp, i.e. the slip's stamp is a whole number of the
+loads' periods after the latest load, and at most the timeout after it (else the latest is
+too old for it anyway). A stack whose loads come at a lower rate than its slips has a load
+due only at the slips of the loads' stamps, so its other slips never wait. A held slip whose
+own load never came (:meth:`WheelInputs.lost`: a gap in the loads' stamps where it was due)
+is dropped, never answered with a load of another cycle, however many in a row were lost.
 
 Stamps of one stream come in order; one older than the latest received is a backwards
 time jump (a looped bag, a simulator reset): the samples newer than it are forgotten.
@@ -39,11 +40,12 @@ from typing import Deque, Optional, Sequence
 
 #: Loads and speeds kept per wheel to find a slip's own stamp among.
 HISTORY = 16
-#: Intervals a stream's period is estimated from (their median).
+#: Intervals received before a stream's period is known (:func:`stream_period`).
 PERIOD_INTERVALS = 4
-#: Periods after the latest sample at which the next one is awaited: the next, or the one
-#: after a dropped sample.
-DUE_PERIODS = (1, 2)
+#: :func:`period_of` of a stream that has none: most intervals no whole number of it.
+APERIODIC = -1
+#: Intervals from which on :func:`period_of` judges whether a stream has a period at all.
+JUDGED_INTERVALS = 8
 
 
 @dataclass(frozen=True)
@@ -106,14 +108,16 @@ class WheelInputs:
         for history in (self.loads, self.speeds):
             _forget_after(history, stamp_ns)
 
-    def lost(self, slip_stamp_ns: int, previous_slip_ns: int) -> bool:
+    def lost(self, slip_stamp_ns: int, previous_slip_ns: int, load_timeout_ns: int,
+             velocity_timeout_ns: int) -> bool:
         """
         Say whether the slip's own load or speed was lost on the way (a held slip's).
 
-        ``previous_slip_ns`` as for :meth:`due`; see :func:`sample_lost`.
+        Arguments as for :meth:`due`; see :func:`sample_lost`.
         """
-        return (sample_lost(self.loads, slip_stamp_ns, previous_slip_ns)
-                or sample_lost(self.speeds, slip_stamp_ns, previous_slip_ns))
+        return (sample_lost(self.loads, slip_stamp_ns, previous_slip_ns, load_timeout_ns)
+                or sample_lost(self.speeds, slip_stamp_ns, previous_slip_ns,
+                               velocity_timeout_ns))
 
     def fresh_load(self, slip_stamp_ns: int, slip_arrival_ns: int,
                    timeout_ns: int) -> Optional[float]:
@@ -125,33 +129,38 @@ class WheelInputs:
         """Return the speed (m/s) the pairing rule gives this slip, or ``None``."""
         return _value(pick(self.speeds, slip_stamp_ns, slip_arrival_ns, timeout_ns))
 
-    def due(self, slip_stamp_ns: int, previous_slip_ns: int) -> bool:
+    def due(self, slip_stamp_ns: int, previous_slip_ns: int, load_timeout_ns: int,
+            velocity_timeout_ns: int) -> bool:
         """
         Say whether a load or a speed of the slip's own stamp may still come (so wait).
 
-        ``previous_slip_ns``: stamp of the wheel's previous slip, 0 if none. See
+        ``previous_slip_ns``: stamp of the wheel's previous slip, 0 if none; the timeouts
+        (ns) are the node's ``load_timeout`` and ``velocity_timeout``. See
         :func:`sample_due`; with no speed received yet none is awaited (the velocity topic
         is optional), with no load yet one is.
         """
-        return (sample_due(self.loads, slip_stamp_ns, previous_slip_ns, True)
-                or sample_due(self.speeds, slip_stamp_ns, previous_slip_ns, False))
+        return (sample_due(self.loads, slip_stamp_ns, previous_slip_ns, True,
+                           load_timeout_ns)
+                or sample_due(self.speeds, slip_stamp_ns, previous_slip_ns, False,
+                              velocity_timeout_ns))
 
 
 def sample_due(history: Deque[Sample], slip_stamp_ns: int, previous_slip_ns: int,
-               when_empty: bool) -> bool:
+               when_empty: bool, timeout_ns: int) -> bool:
     """
     Say whether a sample of the slip's own stamp may still come into ``history``.
 
     No for an unstamped slip, when that sample is here, or when a newer one is (samples
     come in stamp order). Else yes when one is due at the slip's stamp: the latest
-    sample's stamp plus one or two periods (``DUE_PERIODS``: the next sample, or the one
-    after a dropped one), within half the shorter of the samples' and the slips' periods
-    for jitter: one slip per due sample. The period is the median of the last
-    ``PERIOD_INTERVALS`` intervals, the lower one of an even count (neither a dropped
-    sample nor a late one moves it much). So the slips between the samples of a slower
-    stream never wait, nor, after two periods, those of a stream that stopped. While the
-    period is not known (``PERIOD_INTERVALS`` intervals or fewer): yes; ``when_empty``
-    with no sample at all.
+    sample's stamp plus a whole number of periods (the next sample, or one after samples
+    lost on the way), within half the shorter of the samples' and the slips' periods for
+    jitter: one slip per due sample; one or two periods always, more only while at most
+    ``timeout_ns`` after the latest (later the latest is too old to answer the slip: it is
+    stale, or gets the ``speed`` parameter). The period is :func:`stream_period`'s. So the
+    slips between the samples of a slower stream never wait, nor, after two periods and
+    ``timeout_ns``, those of a stream that stopped. While
+    the period is not known (``PERIOD_INTERVALS`` intervals or fewer): yes;
+    ``when_empty`` with no sample at all.
     """
     if not slip_stamp_ns:
         return False
@@ -163,6 +172,8 @@ def sample_due(history: Deque[Sample], slip_stamp_ns: int, previous_slip_ns: int
     if any(sample.stamp_ns == slip_stamp_ns for sample in history):
         return False
     period = stream_period(history)
+    if period == APERIODIC:
+        return False  # no sample is due at any one time
     if period <= 0:
         return True  # the period is not known yet
     slip_period = slip_stamp_ns - previous_slip_ns if previous_slip_ns else period
@@ -170,32 +181,61 @@ def sample_due(history: Deque[Sample], slip_stamp_ns: int, previous_slip_ns: int
         slip_period = period
     tolerance = min(period, slip_period) // 2
     offset = slip_stamp_ns - latest.stamp_ns
-    return any(abs(offset - n * period) <= tolerance for n in DUE_PERIODS)
+    periods = max(1, int(round(offset / period)))
+    # The next two always (the next one, or the one after, may be on its way whatever the
+    # timeout); more only within the timeout: after it the latest is too old anyway.
+    return (periods <= 2 or offset <= timeout_ns) and \
+        abs(offset - periods * period) <= tolerance
 
 
 def stream_period(history: Deque[Sample]) -> int:
     """
     Return a stream's period (ns), 0 while not known.
 
-    The lower median of its last ``PERIOD_INTERVALS`` positive intervals; not known with
-    ``PERIOD_INTERVALS`` intervals or fewer.
+    :func:`period_of` its intervals (up to ``HISTORY - 1``; ``APERIODIC`` when it has
+    none); not known with ``PERIOD_INTERVALS`` intervals or fewer.
     """
     if len(history) <= PERIOD_INTERVALS:
         return 0
-    recent = [history[i].stamp_ns - history[i - 1].stamp_ns
-              for i in range(len(history) - PERIOD_INTERVALS, len(history))]
-    positive = sorted(d for d in recent if d > 0)
-    return positive[(len(positive) - 1) // 2] if positive else 0
+    return period_of([history[i].stamp_ns - history[i - 1].stamp_ns
+                      for i in range(1, len(history))])
 
 
-def sample_lost(history: Deque[Sample], slip_stamp_ns: int, previous_slip_ns: int) -> bool:
+def period_of(intervals: Sequence[int]) -> int:
+    """
+    Return the period (ns) of a stream from intervals (ns) between samples received, or 0.
+
+    Under loss the intervals are whole numbers of periods, most of them more than one when
+    few come (at a third received, mostly 2 or 3): the period is the shortest, not the
+    median (which would read a gap as the period). Those up to 1.5 times the shortest (the
+    bound of a gap) are averaged, so stamp jitter up to 6 % of the period cancels.
+    ``APERIODIC`` when (of ``JUDGED_INTERVALS`` or more) fewer than 3/4 of the intervals
+    are a whole number of periods
+    (within an eighth of one): a stream stamped at no steady rate, so no sample is due at
+    any one time and none is known to be missed. Non-positive intervals are left out.
+    """
+    positive = [d for d in intervals if d > 0]
+    if not positive:
+        return 0
+    shortest = min(positive)
+    near = [d for d in positive if 2 * d <= 3 * shortest]
+    period = int(round(sum(near) / len(near)))
+    if len(positive) < JUDGED_INTERVALS:
+        return period  # too few to judge
+    whole = sum(1 for d in positive if 8 * abs(d - round(d / period) * period) <= period)
+    return period if 4 * whole >= 3 * len(positive) else APERIODIC
+
+
+def sample_lost(history: Deque[Sample], slip_stamp_ns: int, previous_slip_ns: int,
+                timeout_ns: int) -> bool:
     """
     Say whether the sample a held slip was waiting for was lost on the way.
 
     Of the samples before the slip's stamp the latest, ``before``, is the pairing rule's
     answer unless the one after it was due at the slip's stamp (:func:`sample_due` on the
     samples up to ``before``) and did not come: none came after ``before``, or the first
-    that did is more than 1.5 periods after it (a gap in the stamps). Then the slip has no
+    that did is more than 1.5 periods after it (a gap in the stamps). ``timeout_ns`` as for
+    :func:`sample_due`. Then the slip has no
     sample of its own cycle and must not be answered with ``before``. Never for a slip with
     a sample of its own stamp, nor while the stream's period is not known.
     """
@@ -206,19 +246,21 @@ def sample_lost(history: Deque[Sample], slip_stamp_ns: int, previous_slip_ns: in
         return False
     earlier = deque(sample for sample in history if sample.stamp_ns < slip_stamp_ns)
     if not earlier or stream_period(earlier) <= 0 or \
-            not sample_due(earlier, slip_stamp_ns, previous_slip_ns, False):
+            not sample_due(earlier, slip_stamp_ns, previous_slip_ns, False, timeout_ns):
         return False
     before = earlier[-1]
     after = min((s.stamp_ns for s in history if s.stamp_ns > slip_stamp_ns), default=None)
     return after is None or 2 * (after - before.stamp_ns) > 3 * period
 
 
-def lost_in_order(stamps: Sequence[int], slip_stamp_ns: int, previous_slip_ns: int) -> bool:
+def lost_in_order(stamps: Sequence[int], slip_stamp_ns: int, previous_slip_ns: int,
+                  timeout_ns: int) -> bool:
     """
     Say whether the node drops this slip as unpaired for this stream, known whole (a bag).
 
     ``stamps`` (ns, sorted): every sample of one wheel's load (or speed) stream;
-    ``previous_slip_ns``: the stamp of the wheel's slip before, 0 if none. Sent in stamp
+    ``previous_slip_ns``: the stamp of the wheel's slip before, 0 if none; ``timeout_ns``:
+    the stream's (``load_timeout`` or ``velocity_timeout``). Sent in stamp
     order, the node decides a held slip when the first sample stamped after it comes (or
     at ``load_timeout`` when none does), with the last ``HISTORY`` samples up to that one:
     :func:`sample_lost` is asked with that history.
@@ -226,7 +268,7 @@ def lost_in_order(stamps: Sequence[int], slip_stamp_ns: int, previous_slip_ns: i
     after = bisect.bisect_right(stamps, slip_stamp_ns)
     window = stamps[max(0, after + 1 - HISTORY):after + 1]
     return sample_lost(deque(Sample(int(stamp), 0, 0.0) for stamp in window),
-                       slip_stamp_ns, previous_slip_ns)
+                       slip_stamp_ns, previous_slip_ns, timeout_ns)
 
 
 def _append(history: Deque[Sample], sample: Sample) -> bool:

@@ -11,7 +11,7 @@ event handlers, inputs read from raw CDR), ``counter_delta`` (a diagnostics peri
 The force node's: ``force_node`` (the rclpy node and ``main``), ``wheel_state`` (a wheel's
 inputs, held and queued slips), ``graph_watch`` (mismatched peers, namesakes), ``parameters`` (the
 parameter table and validation), ``arguments`` (the command line, shared), ``config_file``
-(the generated params YAML), ``wheel_inputs`` (pairing a slip with its load and speed),
+(the generated params YAML), ``messages.pairing``'s rule (a slip with its load and speed),
 ``batch`` (one model call per batch), ``diagnostics`` and ``endpoint_check``
 (``/diagnostics``, peers). The estimator's: ``slip_estimator`` (the rclpy node and
 ``main``), ``estimator_parameters`` (descriptors of the estimation room's specs),

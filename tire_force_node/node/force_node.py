@@ -26,7 +26,7 @@ one in the post-set callback, once rclpy has accepted the set. Messages and para
 services run in one SingleThreadedExecutor, so a message sees either the old or the new
 state.
 
-A slip is paired with the load and speed of its own stamp (:mod:`wheel_inputs`); when the
+A slip is paired with the load and speed of its own stamp (:mod:`tire_force_node.messages.pairing`); when the
 executor takes it before a load or speed of its stamp that is due, it is held until that
 arrives, a newer one arrives, or ``load_timeout`` has passed on the steady clock (the
 loads waiting in the middleware are taken before that is decided). A held slip whose own
@@ -289,7 +289,8 @@ class TireForceNode(Node):
         state = self._state
         arrival_ns = self._clock.now().nanoseconds
         previous, wheel.previous_slip_ns = wheel.previous_slip_ns, slip.stamp_ns
-        if wheel.held or wheel.inputs.due(slip.stamp_ns, previous):
+        if wheel.held or wheel.inputs.due(slip.stamp_ns, previous, state.load_timeout_ns,
+                                          state.velocity_timeout_ns):
             # The state is taken now: a parameter set while it waits does not apply to it.
             wheel.held.append(HeldSlip(slip, arrival_ns, state, previous,
                                        time.monotonic() + state.values['load_timeout']))
@@ -345,14 +346,18 @@ class TireForceNode(Node):
 
     def _release_if_complete(self, wheel: Wheel) -> None:
         """Release the held slips, oldest first, while no load or speed of theirs is awaited."""
-        while wheel.held and not wheel.inputs.due(wheel.held[0].slip.stamp_ns,
-                                                  wheel.held[0].previous_ns):
+        while wheel.held:
+            oldest = wheel.held[0]
+            if wheel.inputs.due(oldest.slip.stamp_ns, oldest.previous_ns,
+                                oldest.state.load_timeout_ns, oldest.state.velocity_timeout_ns):
+                return
             self._release(wheel)
 
     def _release(self, wheel: Wheel) -> None:
         """Pair the wheel's oldest held slip with its own load, or drop it if that was lost."""
         held = wheel.held.pop(0)
-        if wheel.inputs.lost(held.slip.stamp_ns, held.previous_ns):
+        if wheel.inputs.lost(held.slip.stamp_ns, held.previous_ns, held.state.load_timeout_ns,
+                             held.state.velocity_timeout_ns):
             self._problem(wheel, 'unpaired', f'{wheel.name}/slip at '
                           f'{_stamp_text(held.slip.stamp_ns)}: its own {wheel.name}/load or '
                           'velocity never came (lost on the way): no output')

@@ -6,18 +6,21 @@ under load a best-effort input loses messages on the way, which no callback sees
 show as gaps: an interval of more than 1.5 periods between two stamps received means
 ``round(interval / period) - 1`` messages missed.
 
-The period is read from the intervals received, which under heavy loss are mostly gaps
-themselves (at a third received, most are 2, 3 or more periods): so not their median, which
-then reads a gap as the period and counts nothing, but their shortest. It is the mean of the
-last ``WINDOW`` intervals that are up to 1.5 times the shortest of them (stamp jitter up to
-a tenth of the period averaged out), known after ``PERIOD_INTERVALS`` intervals; the gaps among those first
-intervals are counted once it is known. A stream that speeds up is followed at its first
+The period is read from the last ``WINDOW`` intervals received, which under heavy loss are
+mostly gaps themselves (at a third received, most are 2, 3 or more periods): so not their
+median, which then reads a gap as the period and counts little, but their shortest
+(:func:`tire_force_node.messages.pairing.period_of`, the pairing rule's period too: the mean
+of those up to 1.5 times the shortest, so stamp jitter up to 6 % of the period cancels).
+It is known after ``PERIOD_INTERVALS`` (8) intervals; the gaps among those first intervals
+are counted once it is. A stream that speeds up is followed at its first
 shorter interval; one that slows down reads as losing messages until ``WINDOW`` intervals of
 its new rate have come. A stamp older than the previous one is a backwards time jump (a
 looped bag, a simulator reset, ``/clock`` restarting): counted, the node resets what it
 holds from the old time; the period is kept (the same stream, the same rate).
 
-What it cannot count: messages lost before the first stamp received or after the last one;
+What it cannot count: messages of a stream stamped at no steady rate (most intervals no
+whole number of the period: nothing counted); messages lost before the first stamp received
+or after the last one;
 a stream that speeds up and loses its first message at the new rate (that gap is one period
 of the old rate); a message lost at a time jump (the intervals across it are not known).
 """
@@ -27,13 +30,13 @@ from __future__ import annotations
 from collections import deque
 from typing import Deque, List
 
-#: Intervals received before the period is known (their gaps counted then).
-PERIOD_INTERVALS = 4
+from tire_force_node.messages.pairing import JUDGED_INTERVALS, period_of
+
+#: Intervals received before the period is known (their gaps counted then): enough to
+#: tell a steady rate from none.
+PERIOD_INTERVALS = JUDGED_INTERVALS
 #: Latest intervals the period is read from.
 WINDOW = 16
-#: Intervals up to (1 + JITTER) times the shortest are one period (averaged for the period):
-#: the same 1.5 periods that bound a gap.
-JITTER = 0.5
 
 
 class StampGaps:
@@ -49,12 +52,10 @@ class StampGaps:
         self._uncounted: List[int] = []
 
     def period_ns(self) -> int:
-        """Return the stream's period (ns), 0 while fewer than PERIOD_INTERVALS intervals."""
+        """Return the stream's period (ns); 0 before PERIOD_INTERVALS intervals, or none."""
         if len(self._intervals) < PERIOD_INTERVALS:
             return 0
-        shortest = min(self._intervals)
-        near = [d for d in self._intervals if d <= shortest * (1.0 + JITTER)]
-        return int(round(sum(near) / len(near)))
+        return max(period_of(self._intervals), 0)
 
     def see(self, stamp_ns: int) -> bool:
         """
@@ -70,13 +71,14 @@ class StampGaps:
         if stamp_ns < previous:
             self.jumps += 1
             return True
-        self._intervals.append(stamp_ns - previous)
-        period = self.period_ns()
-        if not period:
-            self._uncounted.append(stamp_ns - previous)
+        interval = stamp_ns - previous
+        self._intervals.append(interval)
+        if len(self._intervals) < PERIOD_INTERVALS:
+            self._uncounted.append(interval)  # counted once the period is known
             return False
-        self.missed += sum(missed_in(interval, period)
-                           for interval in [*self._uncounted, stamp_ns - previous])
+        period = self.period_ns()
+        if period:  # else stamped at no steady rate: nothing known to be missed
+            self.missed += sum(missed_in(d, period) for d in [*self._uncounted, interval])
         self._uncounted.clear()
         return False
 

@@ -218,7 +218,7 @@ def _play(args: argparse.Namespace, player: Player, node: Optional[NodeProcess],
     if not groups:
         raise BagError(bag.path, 'has no input messages for the wheels '
                        f'{", ".join(wheels)}')
-    expected_answers(groups, settings['load_timeout'])
+    expected_answers(groups, settings['load_timeout'], settings['velocity_timeout'])
     first = groups[0].stamp
     duration = (groups[-1].stamp - first) / conversion.NS_PER_S
     switches = switches_within(args.switch, duration)
@@ -342,8 +342,8 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
         return interrupted(TOOL)
     sent = ', '.join(f'{count} {kind}' for kind, count in stats.sent.items() if count)
     print(f'{args.out}: sent {sent}; slips answered {stats.answered} of {stats.expected} '
-          f'expected ({stats.sent["slip"] - stats.expected} not answerable: invalid or '
-          f'stale), lost {stats.lost}; {stats.copied} messages of other topics copied; '
+          f'expected ({stats.sent["slip"] - stats.expected} not answerable: invalid, stale or '
+          f'unpaired), lost {stats.lost}; {stats.copied} messages of other topics copied; '
           f'{stats.other_load} slips met a load of another stamp')
     if stats.unexpected:
         warn(TOOL, f'{stats.unexpected} outputs answered no slip that was sent')

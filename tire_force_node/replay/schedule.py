@@ -3,18 +3,17 @@ What a replay sends and what it expects back: a bag's inputs grouped by stamp, b
 
 Pure Python over the bag (no rclpy): the node's input topics read in sending order (loads
 and speeds before the slips of a stamp), each slip's answer predicted with the node's own
-pairing rule (:mod:`tire_force_node.node.wheel_inputs`), the ``--switch`` times, and the
+pairing rule (:mod:`tire_force_node.messages.pairing`), the ``--switch`` times, and the
 active-model records the replay writes.
 """
 
 from __future__ import annotations
 
 import argparse
-from collections import deque
 from dataclasses import dataclass, field
 import json
 import math
-from typing import Any, Deque, Dict, List, Sequence, Tuple
+from typing import Any, Dict, List, Sequence, Tuple
 
 from tire_force_node.bag import topics
 from tire_force_node.bag.errors import ToolError
@@ -23,7 +22,7 @@ from tire_force_node.bag.store import (BagReader, BagWriter, copy_topics, deseri
                                        serialize, STRING_CLASS)
 from tire_force_node.messages import conversion
 from tire_force_node.models import MODEL_NAMES
-from tire_force_node.node.wheel_inputs import Sample, sample_lost, WheelInputs
+from tire_force_node.messages.pairing import lost_in_order, WheelInputs
 
 #: Sending order of the inputs of one stamp: the node must hold the load before the slip.
 KIND_ORDER = {'load': 0, 'velocity': 1, 'slip': 2}
@@ -93,27 +92,28 @@ def read_inputs(bag: BagReader, namespace: str, wheels: Sequence[str]) -> List[G
     return groups
 
 
-def expected_answers(groups: Sequence[Group], load_timeout_s: float) -> None:
+def expected_answers(groups: Sequence[Group], load_timeout_s: float,
+                     velocity_timeout_s: float) -> None:
     """
     Mark the slips the node will answer and the Fz of each, by the node's pairing rule.
 
-    As the node does (:mod:`tire_force_node.node.wheel_inputs`): a slip gets the load of its
+    As the node does (:mod:`tire_force_node.messages.pairing`): a slip gets the load of its
     own stamp, else the latest within ``load_timeout``; but a slip whose own load or speed
-    was due and never came (lost: :func:`~tire_force_node.node.wheel_inputs.sample_lost`,
-    which looks at the first one after the slip, here from the bag) gets no answer.
+    was due and never came (:func:`~tire_force_node.messages.pairing.lost_in_order`, the
+    rule the node and the offline pairing use, over the bag's whole streams) gets no answer.
     """
     timeout_ns = int(round(load_timeout_s * conversion.NS_PER_S))
+    timeouts = {'load': timeout_ns,
+                'velocity': int(round(velocity_timeout_s * conversion.NS_PER_S))}
     state: Dict[str, WheelInputs] = {}
     previous: Dict[str, int] = {}
-    future: Dict[Tuple[str, str], List[Sample]] = {}
+    streams: Dict[Tuple[str, str], List[int]] = {}
     for group in groups:
         for item in group.inputs:
             if item.value is not None and item.kind in ('load', 'velocity'):
-                value = item.value[1]
-                future.setdefault((item.wheel, item.kind), []).append(
-                    Sample(item.stamp, 0, value))
-    for stream in future.values():
-        stream.sort(key=lambda sample: sample.stamp_ns)
+                streams.setdefault((item.wheel, item.kind), []).append(item.stamp)
+    for stream in streams.values():
+        stream.sort()
     for group in groups:
         for item in group.inputs:
             wheel = state.setdefault(item.wheel, WheelInputs())
@@ -128,36 +128,12 @@ def expected_answers(groups: Sequence[Group], load_timeout_s: float) -> None:
                 before = previous.get(item.wheel, 0)
                 previous[item.wheel] = item.stamp
                 if load is None or any(
-                        sample_lost(_with_next(history, future.get((item.wheel, kind), []),
-                                               item.stamp), item.stamp, before)
-                        for kind, history in (('load', wheel.loads),
-                                              ('velocity', wheel.speeds))):
+                        lost_in_order(streams.get((item.wheel, kind), []), item.stamp, before,
+                                      timeouts[kind])
+                        for kind in timeouts):
                     item.value, item.stale = None, True  # the node stays silent
                 else:
                     item.load = conversion.published_load(load)
-
-
-def _with_next(history: Deque[Sample], stream: Sequence[Sample], stamp_ns: int
-               ) -> Deque[Sample]:
-    """
-    Return ``history`` with the stream's first sample stamped after ``stamp_ns``, if any.
-
-    ``stream``: the wheel's samples of one kind, in stamp order.
-    """
-    index = _index_after(stream, stamp_ns)
-    return deque([*history, stream[index]]) if index < len(stream) else history
-
-
-def _index_after(stream: Sequence[Sample], stamp_ns: int) -> int:
-    """Return the index of the first sample of ``stream`` stamped after ``stamp_ns``."""
-    low, high = 0, len(stream)
-    while low < high:
-        middle = (low + high) // 2
-        if stream[middle].stamp_ns <= stamp_ns:
-            low = middle + 1
-        else:
-            high = middle
-    return low
 
 
 def copy_other_topics(bag: BagReader, writer: BagWriter, namespace: str,
