@@ -10,7 +10,8 @@ Starts ``tire_force_pipeline`` in ``/loss`` and feeds it a car's inputs (joint_s
 - ``starved``: the pipeline at nice 19 beside two busy loops at nice 15 (a loaded machine,
   which costs the other processes little: nice 15 has 1/28 of nice 0's weight).
 
-Per phase it prints the joint_states sent, those the pipeline took (its ``joint_states``
+Each phase ends with a second of quiet inputs (a message lost after the last one received
+cannot be counted). Per phase it prints the joint_states sent, those the pipeline took (its ``joint_states``
 counter), the cycles answered (W/force of front_left), those it counted as never seen
 (``missed_joint_states`` on /diagnostics), and its CPU per joint_states sent. Taken +
 missed = sent means every lost one was counted.
@@ -28,7 +29,7 @@ import sys
 import time
 
 from diagnostic_msgs.msg import DiagnosticArray
-from geometry_msgs.msg import WrenchStamped
+from geometry_msgs.msg import Vector3Stamped, WrenchStamped
 from nav_msgs.msg import Odometry
 import rclpy
 from rclpy.executors import SingleThreadedExecutor
@@ -60,9 +61,15 @@ class Feeder(Node):
         self.odom = self.create_publisher(Odometry, f'{NAMESPACE}/odom', RELIABLE)
         self.forces = 0
         self.values = {}
+        self.slip_stamps = []
+        self.create_subscription(Vector3Stamped, f'{NAMESPACE}/front_left/slip',
+                                 self._on_slip, RELIABLE)
         self.create_subscription(WrenchStamped, f'{NAMESPACE}/front_left/force',
                                  self._on_force, RELIABLE)
         self.create_subscription(DiagnosticArray, '/diagnostics', self._on_diagnostics, 100)
+
+    def _on_slip(self, msg: Vector3Stamped) -> None:
+        self.slip_stamps.append(msg.header.stamp.sec * 1_000_000_000 + msg.header.stamp.nanosec)
 
     def _on_force(self, _msg: WrenchStamped) -> None:
         self.forces += 1
@@ -114,6 +121,7 @@ def main() -> int:
     parser.add_argument('--stall', type=float, default=0.5)
     parser.add_argument('--every', type=float, default=2.0)
     parser.add_argument('--phases', default='quiet,stalls,starved')
+    parser.add_argument('--dump', help='write the stamps of the cycles answered here')
     args = parser.parse_args()
     pipeline = subprocess.Popen([str(executable('tire_force_pipeline')), '--ros-args', '-r',
                                  f'__ns:={NAMESPACE}'], stdout=subprocess.DEVNULL,
@@ -150,6 +158,10 @@ def main() -> int:
                 hog.wait()
             hogs = []
             start_ns += int(round(sent * 1e9 / args.rate))
+            time.sleep(1.0)  # a second of quiet inputs after: the gaps before them closed
+            tail = feed(feeder, executor, args.rate, 1.0, start_ns)
+            start_ns += int(round(tail * 1e9 / args.rate))
+            sent += tail
             end = time.monotonic() + 3.0  # its queues drained, a diagnostics period passed
             while time.monotonic() < end:
                 executor.spin_once(timeout_sec=0.1)
@@ -165,6 +177,8 @@ def main() -> int:
                   f'+{grown("waited_out")}, stale_imu +{grown("stale_imu")}; CPU '
                   f'{1e6 * (cpu_s(pipeline.pid) - cpu) / sent:.0f} us per joint_states',
                   flush=True)
+        if args.dump:
+            Path(args.dump).write_text('\n'.join(map(str, feeder.slip_stamps)) + '\n')
     finally:
         for hog in hogs:
             hog.kill()

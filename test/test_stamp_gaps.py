@@ -50,6 +50,19 @@ def test_heavy_loss_a_third_received_every_one_never_seen_is_counted():
     assert gaps.missed == (ks[-1] - ks[0] + 1) - len(ks) == 4 * (2 * 7 + 1 * 3)
 
 
+def test_a_long_run_of_gaps_without_one_single_period_interval_is_counted():
+    # As measured live at 40 % received (bursty): after ten single periods, 40 gaps of
+    # 2 to 7 periods in a row (5 + 1 + 2 + 3 + 4 + 5 + 6 missed each seven) and then
+    # single periods again: 40 // 7 * 26 + (1 + 2 + 3 + 4 + 5) = 145 missed. A window of
+    # 16 intervals lost the period within the run and stopped counting (the median sooner).
+    ks = list(range(10))
+    for i in range(40):
+        ks.append(ks[-1] + (6, 2, 3, 4, 5, 6, 7)[i % 7])
+    ks += [ks[-1] + 1 + i for i in range(10)]
+    gaps, _ = watch(received(ks))
+    assert gaps.missed == (ks[-1] - ks[0] + 1) - len(ks) == 40 // 7 * 26 + 15
+
+
 def test_several_consecutive_losses_at_the_very_start_are_counted():
     # The period is not known before PERIOD_INTERVALS intervals: the gaps among the first
     # ones are counted once it is. 1, 2 lost (2); then 1 lost (1).

@@ -6,7 +6,7 @@ under load a best-effort input loses messages on the way, which no callback sees
 show as gaps: an interval of more than 1.5 periods between two stamps received means
 ``round(interval / period) - 1`` messages missed.
 
-The period is read from the last ``WINDOW`` intervals received, which under heavy loss are
+The period is read from the last ``WINDOW`` (64) intervals received, which under heavy loss are
 mostly gaps themselves (at a third received, most are 2, 3 or more periods): so not their
 median, which then reads a gap as the period and counts little, but their shortest
 (:func:`tire_force_node.messages.pairing.period_of`, the pairing rule's period too: the mean
@@ -14,7 +14,7 @@ of those up to 1.5 times the shortest, so stamp jitter up to 6 % of the period c
 It is known after ``PERIOD_INTERVALS`` (8) intervals; the gaps among those first intervals
 are counted once it is. A stream that speeds up is followed at its first
 shorter interval; one that slows down reads as losing messages until ``WINDOW`` intervals of
-its new rate have come. A stamp older than the previous one is a backwards time jump (a
+its new rate have come (a slower rate and a regular loss look alike). A stamp older than the previous one is a backwards time jump (a
 looped bag, a simulator reset, ``/clock`` restarting): counted, the node resets what it
 holds from the old time; the period is kept (the same stream, the same rate).
 
@@ -35,8 +35,9 @@ from tire_force_node.messages.pairing import JUDGED_INTERVALS, period_of
 #: Intervals received before the period is known (their gaps counted then): enough to
 #: tell a steady rate from none.
 PERIOD_INTERVALS = JUDGED_INTERVALS
-#: Latest intervals the period is read from.
-WINDOW = 16
+#: Latest intervals the period is read from: long, since at 40 % received a bursty loss
+#: can leave 16 intervals in a row without one of a single period.
+WINDOW = 64
 
 
 class StampGaps:
@@ -50,6 +51,11 @@ class StampGaps:
         self._intervals: Deque[int] = deque(maxlen=WINDOW)
         # Intervals received before the period was known: counted when it is.
         self._uncounted: List[int] = []
+        # period_of the window, read again only when an interval is no single period of
+        # it (a gap, a faster stream) or every WINDOW intervals (a slower one): cheap
+        # while nothing is lost.
+        self._period = 0
+        self._since_read = 0
 
     def period_ns(self) -> int:
         """Return the stream's period (ns); 0 before PERIOD_INTERVALS intervals, or none."""
@@ -76,7 +82,12 @@ class StampGaps:
         if len(self._intervals) < PERIOD_INTERVALS:
             self._uncounted.append(interval)  # counted once the period is known
             return False
-        period = self.period_ns()
+        self._since_read += 1
+        period = self._period
+        if period <= 0 or self._since_read >= WINDOW or 2 * interval > 3 * period or \
+                3 * interval < 2 * period:
+            period = self._period = self.period_ns()
+            self._since_read = 0
         if period:  # else stamped at no steady rate: nothing known to be missed
             self.missed += sum(missed_in(d, period) for d in [*self._uncounted, interval])
         self._uncounted.clear()
