@@ -5,15 +5,15 @@ Starts ``tire_force_pipeline`` in ``/loss`` and feeds it a car's inputs (joint_s
 ``--rate`` Hz, IMU at twice that, odometry at 50 Hz) from this process, three ways in turn:
 
 - ``quiet``: nothing else done;
-- ``stalls``: the pipeline stopped (SIGSTOP) for ``--stall`` s every ``--every`` s, as a busy machine
-  leaves a process unscheduled: what its input queues hold while it cannot run;
+- ``stalls``: the pipeline stopped (SIGSTOP) for ``--stall`` s every ``--every`` s, as a
+  busy machine leaves a process unscheduled: what its input queues hold while it cannot run;
 - ``starved``: the pipeline at nice 19 beside two busy loops at nice 15 (a loaded machine,
   which costs the other processes little: nice 15 has 1/28 of nice 0's weight).
 
 Each phase ends with a second of quiet inputs (a message lost after the last one received
-cannot be counted). Per phase it prints the joint_states sent, those the pipeline took (its ``joint_states``
-counter), the cycles answered (W/force of front_left), those it counted as never seen
-(``missed_joint_states`` on /diagnostics), and its CPU per joint_states sent. Taken +
+cannot be counted). Per phase it prints the joint_states sent, those the pipeline took (its
+``joint_states`` counter), the cycles answered (W/force of front_left), those it counted as
+never seen (``missed_joint_states`` on /diagnostics), and its CPU per joint_states sent. Taken +
 missed = sent means every lost one was counted.
 
     ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST ROS_DOMAIN_ID=106 \
@@ -140,13 +140,14 @@ def main() -> int:
         for phase in args.phases.split(','):
             before = dict(feeder.values)
             forces, cpu = feeder.forces, cpu_s(pipeline.pid)
-            during = None
-            if phase == 'stalls':
-                def during(t, state={'stopped': False}):
-                    stop = (t % args.every) >= args.every - args.stall
-                    if stop != state['stopped']:
-                        os.kill(pipeline.pid, signal.SIGSTOP if stop else signal.SIGCONT)
-                        state['stopped'] = stop
+            stopped = [False]
+
+            def stall(t):
+                stop = (t % args.every) >= args.every - args.stall
+                if stop != stopped[0]:
+                    os.kill(pipeline.pid, signal.SIGSTOP if stop else signal.SIGCONT)
+                    stopped[0] = stop
+            during = stall if phase == 'stalls' else None
             if phase == 'starved':
                 os.setpriority(os.PRIO_PROCESS, pipeline.pid, 19)
                 hogs = [subprocess.Popen(['nice', '-n', '15', sys.executable, '-c',

@@ -14,8 +14,8 @@ from tire_force_node.bag.store import MESSAGES, STRING_CLASS
 from tire_force_node.common.param_file import write_params_file
 from tire_force_node.comparison import compare
 from tire_force_node.messages.conversion import build_wrench_stamped
-from tire_force_node.models import make_model
 from tire_force_node.messages.pairing import WheelInputs
+from tire_force_node.models import make_model
 
 # (kappa, alpha rad, Fz N, u m/s or None): small slips (linear), past the peak, cornering.
 SAMPLES = [(0.0, 0.0, 4000.0, 20.0), (-0.005, 0.0, 4000.0, None), (-0.3, 0.0, 6000.0, 10.0),

@@ -129,8 +129,8 @@ def test_attached_node_with_rejected_and_stale_slips(tmp_path, attached_node):
     done = run_tool('tire_force_replay', bag, out, '--attach', '--namespace', 'car',
                     '--switch', '0.2:modified_dugoff')
     assert done.returncode == 0, done.stderr
-    assert 'slips answered 6 of 6 expected (4 not answerable: invalid, stale or unpaired), lost 0' \
-        in done.stdout
+    assert 'slips answered 6 of 6 expected (4 not answerable: invalid, stale or unpaired), ' \
+        'lost 0' in done.stdout
     outputs, records = outputs_and_records(out, '/car')
     assert [r['model'] for r in records] == ['dugoff', 'modified_dugoff']
     assert records[0]['parameters']['mu0'] == 0.9 and records[0]['velocity_timeout'] == 0.2

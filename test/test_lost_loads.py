@@ -8,12 +8,12 @@ was due and is missing is dropped (unpaired), never answered with another stamp'
 from bag_test_utils import read_topic, run_tool, wheel_messages, write_messages
 import numpy as np
 import pytest
+from test_bag_replay import outputs_and_records
 from tire_force_node.bag import decode, topics
 from tire_force_node.bag.samples import pair_inputs
 from tire_force_node.bag.store import BagReader
 from tire_force_node.models import make_model
 from tire_force_node.simulation import scenarios
-from test_bag_replay import outputs_and_records
 
 #: k (of 100 per wheel, 50 Hz) whose W/load is not in the bag: single ones, three and
 #: five in a row (five periods are the whole load_timeout, 0.1 s), all after the first

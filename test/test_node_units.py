@@ -14,6 +14,7 @@ from install_layout import colcon_scripts, console_scripts, pip_scripts
 from launch_stub import of_kind, run_launch_file
 import pytest
 from tire_force_node.common import share
+from tire_force_node.messages.pairing import WheelInputs
 from tire_force_node.models import make_model, MODEL_CLASSES, MODEL_NAMES
 from tire_force_node.node import arguments as node_arguments, config_file
 from tire_force_node.node.diagnostics import Throttle, wheel_level, wheel_status, WheelCounters
@@ -21,7 +22,6 @@ from tire_force_node.node.parameters import (check_wheels, DEFAULT_WHEELS, frame
                                              model_parameter_descriptor, model_range_text,
                                              MODEL_VALUE_LIMIT, NODE_SETTINGS, ParameterTable,
                                              setting_descriptor)
-from tire_force_node.messages.pairing import WheelInputs
 import yaml
 
 ROOT = Path(__file__).resolve().parents[1]

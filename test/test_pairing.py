@@ -116,7 +116,8 @@ def test_offline_pairing_is_the_nodes_with_slips_taken_before_their_loads(load_e
                           _topic(stamps[with_load], normal_load=fz[with_load]),
                           _topic(stamps[with_speed], speed=u[with_speed]),
                           load_timeout_s=0.1, default_speed=15.0, velocity_timeout_s=0.05)
-    inputs, answers, held, waits, unpaired = WheelInputs(), [], None, 0, []
+    inputs, answers, held, held_previous, waits = WheelInputs(), [], None, 0, 0
+    unpaired = []
     timeouts = (NS // 10, 50 * MS)
     loads, speeds = set(with_load), set(with_speed)
 

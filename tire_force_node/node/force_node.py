@@ -26,10 +26,11 @@ one in the post-set callback, once rclpy has accepted the set. Messages and para
 services run in one SingleThreadedExecutor, so a message sees either the old or the new
 state.
 
-A slip is paired with the load and speed of its own stamp (:mod:`tire_force_node.messages.pairing`); when the
-executor takes it before a load or speed of its stamp that is due, it is held until that
-arrives, a newer one arrives, or ``load_timeout`` has passed on the steady clock (the
-loads waiting in the middleware are taken before that is decided). A held slip whose own
+A slip is paired with the load and speed of its own stamp
+(:mod:`tire_force_node.messages.pairing`); when the executor takes it before a load or
+speed of its stamp that is due, it is held until that arrives, a newer one arrives, or
+``load_timeout`` has passed on the steady clock (the loads waiting in the middleware are
+taken before that is decided). A held slip whose own
 load or speed was lost on the way is dropped and counted (``unpaired``), never answered
 with another cycle's. Gaps in a wheel's slip stamps count the slips that never arrived
 (``missed_slips``); a slip older than the wheel's previous one is a backwards time jump

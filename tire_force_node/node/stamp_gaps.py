@@ -12,11 +12,12 @@ median, which then reads a gap as the period and counts little, but their shorte
 (:func:`tire_force_node.messages.pairing.period_of`, the pairing rule's period too: the mean
 of those up to 1.5 times the shortest, so stamp jitter up to 6 % of the period cancels).
 It is known after ``PERIOD_INTERVALS`` (8) intervals; the gaps among those first intervals
-are counted once it is. A stream that speeds up is followed at its first
-shorter interval; one that slows down reads as losing messages until ``WINDOW`` intervals of
-its new rate have come (a slower rate and a regular loss look alike). A stamp older than the previous one is a backwards time jump (a
-looped bag, a simulator reset, ``/clock`` restarting): counted, the node resets what it
-holds from the old time; the period is kept (the same stream, the same rate).
+are counted once it is. A stream that speeds up is followed at its first shorter interval;
+one that slows down reads as losing messages until ``WINDOW`` intervals of its new rate
+have come (a slower rate and a regular loss look alike). A stamp older than the previous
+one is a backwards time jump (a looped bag, a simulator reset, ``/clock`` restarting):
+counted, the node resets what it holds from the old time; the period is kept (the same
+stream, the same rate).
 
 What it cannot count: messages of a stream stamped at no steady rate (most intervals no
 whole number of the period: nothing counted); messages lost before the first stamp received

@@ -13,11 +13,11 @@ from rclpy.publisher import Publisher
 from rclpy.subscription import Subscription
 
 from tire_force_node.messages import conversion
+from tire_force_node.messages.pairing import WheelInputs
 from tire_force_node.node import batch, endpoint_check
 from tire_force_node.node.diagnostics import WheelCounters
 from tire_force_node.node.parameters import NodeState
 from tire_force_node.node.stamp_gaps import StampGaps
-from tire_force_node.messages.pairing import WheelInputs
 
 #: Diagnostics ``speed_source`` of a wheel that has had no fresh ``W/velocity``.
 PARAMETER_SPEED = 'parameter speed'

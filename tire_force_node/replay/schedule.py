@@ -21,8 +21,8 @@ from tire_force_node.bag.progress import progress
 from tire_force_node.bag.store import (BagReader, BagWriter, copy_topics, deserialize, reading,
                                        serialize, STRING_CLASS)
 from tire_force_node.messages import conversion
-from tire_force_node.models import MODEL_NAMES
 from tire_force_node.messages.pairing import lost_in_order, WheelInputs
+from tire_force_node.models import MODEL_NAMES
 
 #: Sending order of the inputs of one stamp: the node must hold the load before the slip.
 KIND_ORDER = {'load': 0, 'velocity': 1, 'slip': 2}
