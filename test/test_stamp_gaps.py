@@ -113,9 +113,9 @@ def test_stamp_jitter_is_averaged_out_of_the_period():
 
 
 def test_a_stream_at_no_steady_rate_is_counted_nothing():
-    # Intervals of 7 and 13 ms in turn: 13 ms is no whole number of 7 ms periods (the
-    # median, 7 ms, counted every 13 ms interval as one lost).
-    stamps = np.cumsum([T0] + [7 * MS, 13 * MS] * 50).tolist()
+    # Intervals of 7 and 17 ms in turn: 17 ms is no whole number of 7 ms periods (the
+    # median, 7 ms, counted every 17 ms interval as one lost).
+    stamps = np.cumsum([T0] + [7 * MS, 17 * MS] * 50).tolist()
     gaps, _ = watch(stamps)
     assert (gaps.missed, gaps.period_ns()) == (0, 0)
 

@@ -26,7 +26,7 @@ stamp here all the same.)
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Optional, Sequence, Tuple
+from typing import Optional
 
 import numpy as np
 from tire_force_node.bag.decode import TopicData
@@ -79,11 +79,10 @@ def pair_inputs(wheel: str, slip: TopicData, load: TopicData,
     which = latest_at_or_before(load.stamp, slip.stamp)
     fresh = which >= 0
     fresh[fresh] = slip.stamp[fresh] - load.stamp[which[fresh]] <= _ns(load_timeout_s)
-    streams = [(load.stamp, _ns(load_timeout_s))]
-    if velocity is not None and len(velocity):
-        streams.append((velocity.stamp, _ns(velocity_timeout_s)))
+    speeds = velocity.stamp if velocity is not None else np.zeros(0, dtype=np.int64)
     # Decided first, as the node does: a lost one is unpaired, not stale.
-    lost = unpaired_slips(slip.stamp, streams)
+    lost = unpaired_slips(slip.stamp, load.stamp, speeds, _ns(load_timeout_s),
+                          _ns(velocity_timeout_s))
     stale = int(np.count_nonzero(~fresh & ~lost))
     answered = fresh & ~lost
     stamp = slip.stamp[answered]
@@ -101,25 +100,18 @@ def pair_inputs(wheel: str, slip: TopicData, load: TopicData,
         stale=stale, unpaired=int(np.count_nonzero(lost)))
 
 
-def unpaired_slips(slip_stamps: np.ndarray,
-                   streams: Sequence[Tuple[np.ndarray, int]]) -> np.ndarray:
+def unpaired_slips(slip_stamps: np.ndarray, load_stamps: np.ndarray,
+                   speed_stamps: np.ndarray, load_timeout_ns: int,
+                   velocity_timeout_ns: int) -> np.ndarray:
     """
     Return which slips (sorted stamps, ns) the node drops as unpaired, by the node's rule.
 
-    ``streams``: the sorted stamps of the wheel's load and (if any) speed messages, each
-    with its timeout (ns). A slip with a sample of its own stamp is never lost in that
-    stream, so only the others are asked
-    (:func:`~tire_force_node.messages.pairing.lost_in_order`).
+    The wheel's load and speed stamps (sorted; no speeds: empty) and the node's timeouts
+    (ns): :func:`~tire_force_node.messages.pairing.lost_in_order`.
     """
-    lost = np.zeros(slip_stamps.size, dtype=bool)
-    stamps = slip_stamps.tolist()
-    for stream, timeout_ns in streams:
-        own = match_stamps_of(slip_stamps, stream) >= 0
-        history = stream.tolist()
-        for k in np.flatnonzero(~own & ~lost).tolist():
-            lost[k] = lost_in_order(history, stamps[k], stamps[k - 1] if k else 0,
-                                    timeout_ns)
-    return lost
+    return np.array(lost_in_order(slip_stamps.tolist(), load_stamps.tolist(),
+                                  speed_stamps.tolist(), load_timeout_ns,
+                                  velocity_timeout_ns), dtype=bool).reshape(-1)
 
 
 def _ns(timeout_s: float) -> int:
@@ -129,15 +121,10 @@ def _ns(timeout_s: float) -> int:
 
 def match_stamps(samples: WheelSamples, other: TopicData) -> np.ndarray:
     """Return for each sample the index of ``other``'s message with the same stamp, or -1."""
-    return match_stamps_of(samples.stamp, other.stamp)
-
-
-def match_stamps_of(stamps: np.ndarray, other: np.ndarray) -> np.ndarray:
-    """Return for each of ``stamps`` the index of the same stamp in sorted ``other``, or -1."""
-    position = np.searchsorted(other, stamps, side='left')
-    inside = position < other.size
-    found = np.full(stamps.size, -1, dtype=np.int64)
+    position = np.searchsorted(other.stamp, samples.stamp, side='left')
+    inside = position < other.stamp.size
+    found = np.full(samples.stamp.size, -1, dtype=np.int64)
     hit = inside.copy()
-    hit[inside] = other[position[inside]] == stamps[inside]
+    hit[inside] = other.stamp[position[inside]] == samples.stamp[inside]
     found[hit] = position[hit]
     return found

@@ -26,7 +26,7 @@ Stamps of one stream come in order; one older than the latest received is a back
 time jump (a looped bag, a simulator reset): the samples newer than it are forgotten.
 
 Offline (a bag, each stream known whole) :func:`lost_in_order` asks :func:`sample_lost`
-the node's question with the history the node has when it decides a held slip; the offline
+the node's question with the histories the node has when it decides a held slip; the offline
 pairing (``tire_force_node.bag.samples``) and the replay's expected answers call it, so a
 bag is paired as the node pairs it, lost loads included.
 """
@@ -36,16 +36,12 @@ from __future__ import annotations
 import bisect
 from collections import deque
 from dataclasses import dataclass
-from typing import Deque, Optional, Sequence
+from typing import Deque, List, Optional, Sequence
 
 #: Loads and speeds kept per wheel to find a slip's own stamp among.
 HISTORY = 16
 #: Intervals received before a stream's period is known (:func:`stream_period`).
 PERIOD_INTERVALS = 4
-#: :func:`period_of` of a stream that has none: most intervals no whole number of it.
-APERIODIC = -1
-#: Intervals from which on :func:`period_of` judges whether a stream has a period at all.
-JUDGED_INTERVALS = 8
 
 
 @dataclass(frozen=True)
@@ -172,28 +168,32 @@ def sample_due(history: Deque[Sample], slip_stamp_ns: int, previous_slip_ns: int
     if any(sample.stamp_ns == slip_stamp_ns for sample in history):
         return False
     period = stream_period(history)
-    if period == APERIODIC:
-        return False  # no sample is due at any one time
     if period <= 0:
         return True  # the period is not known yet
-    slip_period = slip_stamp_ns - previous_slip_ns if previous_slip_ns else period
+    return _on_grid(slip_stamp_ns - latest.stamp_ns, period, slip_stamp_ns, previous_slip_ns,
+                    timeout_ns)
+
+
+def _on_grid(offset_ns: int, period_ns: int, slip_stamp_ns: int, previous_slip_ns: int,
+             timeout_ns: int) -> bool:
+    """Say whether a slip ``offset_ns`` after the latest sample is at a due one's stamp."""
+    slip_period = slip_stamp_ns - previous_slip_ns if previous_slip_ns else period_ns
     if slip_period <= 0:
-        slip_period = period
-    tolerance = min(period, slip_period) // 2
-    offset = slip_stamp_ns - latest.stamp_ns
-    periods = max(1, int(round(offset / period)))
+        slip_period = period_ns
+    tolerance = min(period_ns, slip_period) // 2
+    periods = max(1, int(round(offset_ns / period_ns)))
     # The next two always (the next one, or the one after, may be on its way whatever the
     # timeout); more only within the timeout: after it the latest is too old anyway.
-    return (periods <= 2 or offset <= timeout_ns) and \
-        abs(offset - periods * period) <= tolerance
+    return (periods <= 2 or offset_ns <= timeout_ns) and \
+        abs(offset_ns - periods * period_ns) <= tolerance
 
 
 def stream_period(history: Deque[Sample]) -> int:
     """
     Return a stream's period (ns), 0 while not known.
 
-    :func:`period_of` its intervals (up to ``HISTORY - 1``; ``APERIODIC`` when it has
-    none); not known with ``PERIOD_INTERVALS`` intervals or fewer.
+    :func:`period_of` its intervals (up to ``HISTORY - 1``); not known with
+    ``PERIOD_INTERVALS`` intervals or fewer.
     """
     if len(history) <= PERIOD_INTERVALS:
         return 0
@@ -208,22 +208,15 @@ def period_of(intervals: Sequence[int]) -> int:
     Under loss the intervals are whole numbers of periods, most of them more than one when
     few come (at a third received, mostly 2 or 3): the period is the shortest, not the
     median (which would read a gap as the period). Those up to 1.5 times the shortest (the
-    bound of a gap) are averaged, so stamp jitter up to 6 % of the period cancels.
-    ``APERIODIC`` when (of ``JUDGED_INTERVALS`` or more) fewer than 3/4 of the intervals
-    are a whole number of periods
-    (within an eighth of one): a stream stamped at no steady rate, so no sample is due at
-    any one time and none is known to be missed. Non-positive intervals are left out.
+    bound of a gap) are averaged, so stamp jitter up to a tenth of the period cancels.
+    Non-positive intervals are left out.
     """
     positive = [d for d in intervals if d > 0]
     if not positive:
         return 0
     shortest = min(positive)
     near = [d for d in positive if 2 * d <= 3 * shortest]
-    period = int(round(sum(near) / len(near)))
-    if len(positive) < JUDGED_INTERVALS:
-        return period  # too few to judge
-    whole = sum(1 for d in positive if 8 * abs(d - round(d / period) * period) <= period)
-    return period if 4 * whole >= 3 * len(positive) else APERIODIC
+    return int(round(sum(near) / len(near)))
 
 
 def sample_lost(history: Deque[Sample], slip_stamp_ns: int, previous_slip_ns: int,
@@ -233,42 +226,65 @@ def sample_lost(history: Deque[Sample], slip_stamp_ns: int, previous_slip_ns: in
 
     Of the samples before the slip's stamp the latest, ``before``, is the pairing rule's
     answer unless the one after it was due at the slip's stamp (:func:`sample_due` on the
-    samples up to ``before``) and did not come: none came after ``before``, or the first
-    that did is more than 1.5 periods after it (a gap in the stamps). ``timeout_ns`` as for
-    :func:`sample_due`. Then the slip has no
-    sample of its own cycle and must not be answered with ``before``. Never for a slip with
-    a sample of its own stamp, nor while the stream's period is not known.
+    samples up to ``before``, their period) and did not come: none came after ``before``,
+    or the first that did is more than 1.5 of those periods after it (a gap in the stamps).
+    ``timeout_ns`` as for :func:`sample_due`. Then the slip has no sample of its own cycle
+    and must not be answered with ``before``. Never for a slip with a sample of its own
+    stamp, nor while the stream's period is not known.
     """
-    period = stream_period(history)
-    if not slip_stamp_ns or period <= 0:
-        return False
-    if any(sample.stamp_ns == slip_stamp_ns for sample in history):
+    if not slip_stamp_ns or any(sample.stamp_ns == slip_stamp_ns for sample in history):
         return False
     earlier = deque(sample for sample in history if sample.stamp_ns < slip_stamp_ns)
-    if not earlier or stream_period(earlier) <= 0 or \
-            not sample_due(earlier, slip_stamp_ns, previous_slip_ns, False, timeout_ns):
-        return False
+    period = stream_period(earlier)
+    if period <= 0 or not earlier[-1].stamp_ns or not _on_grid(
+            slip_stamp_ns - earlier[-1].stamp_ns, period, slip_stamp_ns, previous_slip_ns,
+            timeout_ns):
+        return False  # period not known, or no sample due at the slip's stamp
     before = earlier[-1]
     after = min((s.stamp_ns for s in history if s.stamp_ns > slip_stamp_ns), default=None)
     return after is None or 2 * (after - before.stamp_ns) > 3 * period
 
 
-def lost_in_order(stamps: Sequence[int], slip_stamp_ns: int, previous_slip_ns: int,
-                  timeout_ns: int) -> bool:
+def lost_in_order(slip_stamps: Sequence[int], load_stamps: Sequence[int],
+                  speed_stamps: Sequence[int], load_timeout_ns: int,
+                  velocity_timeout_ns: int) -> List[bool]:
     """
-    Say whether the node drops this slip as unpaired for this stream, known whole (a bag).
+    Say for each slip whether the node drops it as unpaired: a wheel's streams known whole.
 
-    ``stamps`` (ns, sorted): every sample of one wheel's load (or speed) stream;
-    ``previous_slip_ns``: the stamp of the wheel's slip before, 0 if none; ``timeout_ns``:
-    the stream's (``load_timeout`` or ``velocity_timeout``). Sent in stamp
-    order, the node decides a held slip when the first sample stamped after it comes (or
-    at ``load_timeout`` when none does), with the last ``HISTORY`` samples up to that one:
-    :func:`sample_lost` is asked with that history.
+    All stamps in ns, sorted (a bag's wheel: its slips, loads and speeds). Sent in stamp
+    order (loads and speeds before the slips of a stamp), the node holds a slip while a
+    load or speed of its stamp is due (:meth:`WheelInputs.due`), and behind the wheel's
+    slips held before it; it decides it when none is (the first sample after it of each
+    stream it waits for has come, or ``load_timeout`` passed when none does), with the last
+    ``HISTORY`` samples of each stream received by then: :meth:`WheelInputs.lost` is asked
+    with those, as the node asks it.
     """
-    after = bisect.bisect_right(stamps, slip_stamp_ns)
-    window = stamps[max(0, after + 1 - HISTORY):after + 1]
-    return sample_lost(deque(Sample(int(stamp), 0, 0.0) for stamp in window),
-                       slip_stamp_ns, previous_slip_ns, timeout_ns)
+    streams = [(list(load_stamps), set(load_stamps), True, load_timeout_ns),
+               (list(speed_stamps), set(speed_stamps), False, velocity_timeout_ns)]
+    lost: List[bool] = []
+    previous, decided = 0, 0
+    for slip in slip_stamps:
+        decide = slip if decided <= slip else decided  # behind a held one
+        # A stream with the slip's own sample neither holds it nor lost it (checked fast).
+        open_streams = [s for s in streams if slip not in s[1]]
+        for stamps, _, when_empty, timeout_ns in open_streams:
+            after = bisect.bisect_right(stamps, slip)
+            if sample_due(_window(stamps, after), slip, previous, when_empty, timeout_ns):
+                decide = max(decide, stamps[after] if after < len(stamps) else _NEVER)
+        lost.append(any(
+            sample_lost(_window(stamps, bisect.bisect_right(stamps, decide)), slip, previous,
+                        timeout_ns) for stamps, _, _, timeout_ns in open_streams))
+        previous, decided = slip, decide
+    return lost
+
+
+#: A decision time after every stamp: no sample came to decide it (load_timeout did).
+_NEVER = 2 ** 63
+
+
+def _window(stamps: Sequence[int], end: int) -> Deque[Sample]:
+    """Return the last ``HISTORY`` of ``stamps[:end]`` as samples (the node's history)."""
+    return deque(Sample(int(stamp), 0, 0.0) for stamp in stamps[max(0, end - HISTORY):end])
 
 
 def _append(history: Deque[Sample], sample: Sample) -> bool:

@@ -10,7 +10,7 @@ The period is read from the last ``WINDOW`` (64) intervals received, which under
 mostly gaps themselves (at a third received, most are 2, 3 or more periods): so not their
 median, which then reads a gap as the period and counts little, but their shortest
 (:func:`tire_force_node.messages.pairing.period_of`, the pairing rule's period too: the mean
-of those up to 1.5 times the shortest, so stamp jitter up to 6 % of the period cancels).
+of those up to 1.5 times the shortest, so stamp jitter up to a tenth of the period cancels).
 It is known after ``PERIOD_INTERVALS`` (8) intervals; the gaps among those first intervals
 are counted once it is. A stream that speeds up is followed at its first shorter interval;
 one that slows down reads as losing messages until ``WINDOW`` intervals of its new rate
@@ -19,8 +19,8 @@ one is a backwards time jump (a looped bag, a simulator reset, ``/clock`` restar
 counted, the node resets what it holds from the old time; the period is kept (the same
 stream, the same rate).
 
-What it cannot count: messages of a stream stamped at no steady rate (most intervals no
-whole number of the period: nothing counted); messages lost before the first stamp received
+What it cannot count: messages of a stream stamped at no steady rate (over a quarter of the
+intervals no whole number of periods within a quarter of one: nothing counted); messages lost before the first stamp received
 or after the last one;
 a stream that speeds up and loses its first message at the new rate (that gap is one period
 of the old rate); a message lost at a time jump (the intervals across it are not known).
@@ -29,13 +29,13 @@ of the old rate); a message lost at a time jump (the intervals across it are not
 from __future__ import annotations
 
 from collections import deque
-from typing import Deque, List
+from typing import Deque, List, Sequence
 
-from tire_force_node.messages.pairing import JUDGED_INTERVALS, period_of
+from tire_force_node.messages.pairing import period_of
 
 #: Intervals received before the period is known (their gaps counted then): enough to
 #: tell a steady rate from none.
-PERIOD_INTERVALS = JUDGED_INTERVALS
+PERIOD_INTERVALS = 8
 #: Latest intervals the period is read from: long, since at 40 % received a bursty loss
 #: can leave 16 intervals in a row without one of a single period.
 WINDOW = 64
@@ -62,7 +62,8 @@ class StampGaps:
         """Return the stream's period (ns); 0 before PERIOD_INTERVALS intervals, or none."""
         if len(self._intervals) < PERIOD_INTERVALS:
             return 0
-        return max(period_of(self._intervals), 0)
+        period = period_of(self._intervals)
+        return period if steady(self._intervals, period) else 0
 
     def see(self, stamp_ns: int) -> bool:
         """
@@ -93,6 +94,20 @@ class StampGaps:
             self.missed += sum(missed_in(d, period) for d in [*self._uncounted, interval])
         self._uncounted.clear()
         return False
+
+
+def steady(intervals: Sequence[int], period_ns: int) -> bool:
+    """
+    Say whether a stream has a steady rate: 3/4 of its intervals whole numbers of periods.
+
+    Within a quarter period (stamp jitter up to an eighth of it); a stream stamped at no
+    steady rate gets no count (its shortest interval is no period of the others).
+    """
+    if period_ns <= 0:
+        return False
+    whole = sum(1 for d in intervals if 4 * abs(d - round(d / period_ns) * period_ns)
+                <= period_ns)
+    return 4 * whole >= 3 * len(intervals)
 
 
 def missed_in(interval_ns: int, period_ns: int) -> int:

@@ -100,20 +100,23 @@ def expected_answers(groups: Sequence[Group], load_timeout_s: float,
     As the node does (:mod:`tire_force_node.messages.pairing`): a slip gets the load of its
     own stamp, else the latest within ``load_timeout``; but a slip whose own load or speed
     was due and never came (:func:`~tire_force_node.messages.pairing.lost_in_order`, the
-    rule the node and the offline pairing use, over the bag's whole streams) gets no answer.
+    rule the node and the offline pairing use, over each wheel's whole streams) gets no
+    answer.
     """
     timeout_ns = int(round(load_timeout_s * conversion.NS_PER_S))
-    timeouts = {'load': timeout_ns,
-                'velocity': int(round(velocity_timeout_s * conversion.NS_PER_S))}
     state: Dict[str, WheelInputs] = {}
-    previous: Dict[str, int] = {}
     streams: Dict[Tuple[str, str], List[int]] = {}
     for group in groups:
         for item in group.inputs:
-            if item.value is not None and item.kind in ('load', 'velocity'):
+            if item.value is not None:
                 streams.setdefault((item.wheel, item.kind), []).append(item.stamp)
-    for stream in streams.values():
-        stream.sort()
+    lost = set()
+    for wheel in {wheel for wheel, _ in streams}:
+        slips = sorted(streams.get((wheel, 'slip'), []))
+        lost |= {(wheel, stamp) for stamp, dropped in zip(slips, lost_in_order(
+            slips, sorted(streams.get((wheel, 'load'), [])),
+            sorted(streams.get((wheel, 'velocity'), [])), timeout_ns,
+            int(round(velocity_timeout_s * conversion.NS_PER_S)))) if dropped}
     for group in groups:
         for item in group.inputs:
             wheel = state.setdefault(item.wheel, WheelInputs())
@@ -125,12 +128,7 @@ def expected_answers(groups: Sequence[Group], load_timeout_s: float,
                 wheel.set_speed(item.stamp, 0, item.value[1])
             elif item.kind == 'slip':
                 load = wheel.fresh_load(item.stamp, 0, timeout_ns)
-                before = previous.get(item.wheel, 0)
-                previous[item.wheel] = item.stamp
-                if load is None or any(
-                        lost_in_order(streams.get((item.wheel, kind), []), item.stamp, before,
-                                      timeouts[kind])
-                        for kind in timeouts):
+                if load is None or (item.wheel, item.stamp) in lost:
                     item.value, item.stale = None, True  # the node stays silent
                 else:
                     item.load = conversion.published_load(load)
