@@ -461,6 +461,9 @@ def next_report(probe):
 def test_diagnostics_per_wheel_at_1_hz(running):
     node, probe = running
     probe.set_parameters(model='dugoff')
+    # The stamps the other tests took since front_left's last slip (one counter, 1 s per
+    # stamp) are gaps in its slip stamps (missed_slips, WARN): counted before the period.
+    probe.send('front_left', next_stamp(), -0.02, 0.01, 4000.0)
     spin_for(probe.executor, 1.2)  # one full period without inputs
     probe.diagnostics.clear()
     # front_left gets 50 Hz input for a while; the other wheels none.

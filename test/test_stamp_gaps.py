@@ -78,11 +78,12 @@ def test_several_consecutive_losses_at_the_very_start_are_counted():
     assert gaps.missed == 3 and gaps.period_ns() == P
 
 
-def test_a_loss_right_after_the_stream_speeds_up_is_counted():
-    # 20 ms for ten messages, then 10 ms: at 190 ms the new rate; 200 ms lost (1), then
-    # 240 and 250 ms lost (2). The median of the last intervals still read 20 ms there.
+def test_a_stream_that_speeds_up_is_followed_after_two_of_its_new_intervals():
+    # 20 ms for ten messages, then 10 ms from 190 ms on. A loss in the first two new
+    # intervals is one old period (not counted: docs/node.md); 220 ms lost (1), then 250
+    # and 260 ms (2) are counted.
     stamps = [T0 + k * 20 * MS for k in range(10)]
-    stamps += [T0 + t * MS for t in (190, 210, 220, 230, 260, 270)]
+    stamps += [T0 + t * MS for t in (190, 200, 210, 230, 240, 270, 280)]
     gaps, _ = watch(stamps)
     assert (gaps.missed, gaps.period_ns()) == (3, 10 * MS)
 
@@ -120,6 +121,15 @@ def test_a_stream_at_no_steady_rate_is_counted_nothing():
     assert (gaps.missed, gaps.period_ns()) == (0, 0)
 
 
+def test_one_odd_stamp_is_no_period():
+    # A stamp 1 ns after the one before (a driver's glitch) among 10 ms intervals: the
+    # shortest interval alone would read each later 10 ms as ten million lost.
+    stamps = received(range(20))
+    stamps.insert(10, stamps[9] + 1)
+    gaps, _ = watch(stamps + received(range(21, 30)))
+    assert (gaps.missed, gaps.period_ns()) == (1, P)
+
+
 def test_unstamped_and_repeated_stamps_are_left_out():
     stamps = received(range(6))
     stamps[3:3] = [0, stamps[2]]  # unstamped, then a repeat of the one before
@@ -129,10 +139,10 @@ def test_unstamped_and_repeated_stamps_are_left_out():
 
 def test_a_stream_that_slows_down_reads_as_losing_until_the_window_has_its_new_rate():
     # What it cannot tell (docs/node.md): half the rate looks like every other one lost,
-    # until WINDOW intervals of the new rate have come: WINDOW - 1 counted, then none.
+    # until the window holds one old interval only (no period alone): WINDOW - 2 counted.
     ks = list(range(10)) + [9 + 2 * i for i in range(1, 3 * WINDOW)]
     gaps, _ = watch(received(ks))
-    assert gaps.missed == WINDOW - 1
+    assert gaps.missed == WINDOW - 2
     assert gaps.period_ns() == 2 * P
 
 

@@ -192,31 +192,16 @@ def stream_period(history: Deque[Sample]) -> int:
     """
     Return a stream's period (ns), 0 while not known.
 
-    :func:`period_of` its intervals (up to ``HISTORY - 1``); not known with
-    ``PERIOD_INTERVALS`` intervals or fewer.
+    The lower median of its last ``PERIOD_INTERVALS`` positive intervals (neither a dropped
+    sample nor a late one moves it much); not known with ``PERIOD_INTERVALS`` intervals or
+    fewer.
     """
     if len(history) <= PERIOD_INTERVALS:
         return 0
-    return period_of([history[i].stamp_ns - history[i - 1].stamp_ns
-                      for i in range(1, len(history))])
-
-
-def period_of(intervals: Sequence[int]) -> int:
-    """
-    Return the period (ns) of a stream from intervals (ns) between samples received, or 0.
-
-    Under loss the intervals are whole numbers of periods, most of them more than one when
-    few come (at a third received, mostly 2 or 3): the period is the shortest, not the
-    median (which would read a gap as the period). Those up to 1.5 times the shortest (the
-    bound of a gap) are averaged, so stamp jitter up to a tenth of the period cancels.
-    Non-positive intervals are left out.
-    """
-    positive = [d for d in intervals if d > 0]
-    if not positive:
-        return 0
-    shortest = min(positive)
-    near = [d for d in positive if 2 * d <= 3 * shortest]
-    return int(round(sum(near) / len(near)))
+    recent = [history[i].stamp_ns - history[i - 1].stamp_ns
+              for i in range(len(history) - PERIOD_INTERVALS, len(history))]
+    positive = sorted(d for d in recent if d > 0)
+    return positive[(len(positive) - 1) // 2] if positive else 0
 
 
 def sample_lost(history: Deque[Sample], slip_stamp_ns: int, previous_slip_ns: int,

@@ -9,10 +9,10 @@ show as gaps: an interval of more than 1.5 periods between two stamps received m
 The period is read from the last ``WINDOW`` (64) intervals received, which under heavy loss are
 mostly gaps themselves (at a third received, most are 2, 3 or more periods): so not their
 median, which then reads a gap as the period and counts little, but their shortest
-(:func:`tire_force_node.messages.pairing.period_of`, the pairing rule's period too: the mean
-of those up to 1.5 times the shortest, so stamp jitter up to a tenth of the period cancels).
+(:func:`period_of`: the mean of those up to 1.5 times the shortest, so stamp jitter up to a
+tenth of the period cancels).
 It is known after ``PERIOD_INTERVALS`` (8) intervals; the gaps among those first intervals
-are counted once it is. A stream that speeds up is followed at its first shorter interval;
+are counted once it is. A stream that speeds up is followed after two shorter intervals;
 one that slows down reads as losing messages until ``WINDOW`` intervals of its new rate
 have come (a slower rate and a regular loss look alike). A stamp older than the previous
 one is a backwards time jump (a looped bag, a simulator reset, ``/clock`` restarting):
@@ -20,18 +20,16 @@ counted, the node resets what it holds from the old time; the period is kept (th
 stream, the same rate).
 
 What it cannot count: messages of a stream stamped at no steady rate (over a quarter of the
-intervals no whole number of periods within a quarter of one: nothing counted); messages lost before the first stamp received
-or after the last one;
-a stream that speeds up and loses its first message at the new rate (that gap is one period
-of the old rate); a message lost at a time jump (the intervals across it are not known).
+intervals no whole number of periods within a quarter of one: nothing counted); messages
+lost before the first stamp received or after the last one; a stream that speeds up and
+loses one of its first two messages at the new rate (the gap is one period of the old
+rate); a message lost at a time jump (the intervals across it are not known).
 """
 
 from __future__ import annotations
 
 from collections import deque
 from typing import Deque, List, Sequence
-
-from tire_force_node.messages.pairing import period_of
 
 #: Intervals received before the period is known (their gaps counted then): enough to
 #: tell a steady rate from none.
@@ -94,6 +92,25 @@ class StampGaps:
             self.missed += sum(missed_in(d, period) for d in [*self._uncounted, interval])
         self._uncounted.clear()
         return False
+
+
+def period_of(intervals: Sequence[int]) -> int:
+    """
+    Return the period (ns) of a stream from intervals (ns) between samples received, or 0.
+
+    Under loss the intervals are whole numbers of periods, most of them more than one when
+    few come (at a third received, mostly 2 or 3): the period is the shortest, not the
+    median (which would read a gap as the period): the shortest that another interval
+    confirms (one up to 1.5 times it, the bound of a gap), so a single odd stamp (1 ns
+    after the one before, say) is no period. Those up to 1.5 times it are averaged, so
+    stamp jitter up to a tenth of the period cancels. Non-positive intervals are left out.
+    """
+    ordered = sorted(d for d in intervals if d > 0)
+    for index, shortest in enumerate(ordered[:-1]):
+        if 2 * ordered[index + 1] <= 3 * shortest:
+            near = [d for d in ordered[index:] if 2 * d <= 3 * shortest]
+            return int(round(sum(near) / len(near)))
+    return 0
 
 
 def steady(intervals: Sequence[int], period_ns: int) -> bool:
