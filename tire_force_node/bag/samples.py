@@ -1,13 +1,18 @@
 """
 Model inputs from a bag, paired the way the node pairs them.
 
-The node answers each slip message with its wheel's latest load and latest speed, stays
-silent when that load is more than ``load_timeout`` from the slip by header stamps, and
-uses its ``speed`` parameter when that speed is more than ``velocity_timeout`` from it
-(``tire_force_node.node.wheel_inputs``). Replayed in stamp order, the latest load and speed
-received before a slip are the last ones stamped at or before it, so offline:
+The node answers each slip message with its wheel's load and speed of its own stamp, else
+the latest older ones; it stays silent when that load is more than ``load_timeout`` from the
+slip by header stamps, and uses its ``speed`` parameter when that speed is more than
+``velocity_timeout`` from it; and it drops a slip whose own load or speed was due and never
+came, never answering it with another cycle's (``tire_force_node.messages.pairing``, the one
+rule). Replayed in stamp order, the latest load and speed received before a slip are the
+last ones stamped at or before it, so offline:
 
-* load: the last ``W/load`` stamped at or before the slip; none, or one more than
+* lost: a slip whose own ``W/load`` or ``W/velocity`` was due and is missing from the bag
+  (:func:`~tire_force_node.messages.pairing.lost_in_order`, the node's rule) is unpaired
+  (counted, no sample);
+* load: else the last ``W/load`` stamped at or before the slip; none, or one more than
   ``load_timeout`` older, makes the slip stale (counted, no sample);
 * speed: the last ``W/velocity`` stamped at or before the slip and at most
   ``velocity_timeout`` older, else the node's ``speed`` parameter.
@@ -26,6 +31,7 @@ from typing import Optional
 import numpy as np
 from tire_force_node.bag.decode import TopicData
 from tire_force_node.messages.conversion import NS_PER_S
+from tire_force_node.messages.pairing import lost_in_order
 
 
 @dataclass
@@ -41,6 +47,8 @@ class WheelSamples:
     speed: np.ndarray
     #: Slip messages without a fresh load (no sample).
     stale: int = 0
+    #: Slip messages whose own load or speed was due and is not in the bag (no sample).
+    unpaired: int = 0
 
     def __len__(self) -> int:
         """Return the number of samples."""
@@ -50,7 +58,8 @@ class WheelSamples:
         """Return the samples where ``mask`` is true."""
         return WheelSamples(self.wheel, self.stamp[mask], self.slip_ratio[mask],
                             self.slip_angle[mask], self.camber[mask],
-                            self.normal_load[mask], self.speed[mask], self.stale)
+                            self.normal_load[mask], self.speed[mask], self.stale,
+                            self.unpaired)
 
 
 def latest_at_or_before(stamps: np.ndarray, when: np.ndarray) -> np.ndarray:
@@ -70,7 +79,13 @@ def pair_inputs(wheel: str, slip: TopicData, load: TopicData,
     which = latest_at_or_before(load.stamp, slip.stamp)
     fresh = which >= 0
     fresh[fresh] = slip.stamp[fresh] - load.stamp[which[fresh]] <= _ns(load_timeout_s)
-    stamp = slip.stamp[fresh]
+    speeds = velocity.stamp if velocity is not None else np.zeros(0, dtype=np.int64)
+    # Decided first, as the node does: a lost one is unpaired, not stale.
+    lost = unpaired_slips(slip.stamp, load.stamp, speeds, _ns(load_timeout_s),
+                          _ns(velocity_timeout_s))
+    stale = int(np.count_nonzero(~fresh & ~lost))
+    answered = fresh & ~lost
+    stamp = slip.stamp[answered]
     speed = np.full(stamp.size, float(default_speed))
     if velocity is not None and len(velocity):
         latest = latest_at_or_before(velocity.stamp, stamp)
@@ -79,9 +94,24 @@ def pair_inputs(wheel: str, slip: TopicData, load: TopicData,
                         <= _ns(velocity_timeout_s))
         speed[known] = velocity.values['speed'][latest[known]]
     return WheelSamples(
-        wheel, stamp, slip.values['slip_ratio'][fresh], slip.values['slip_angle'][fresh],
-        slip.values['camber'][fresh], load.values['normal_load'][which[fresh]], speed,
-        stale=int(np.count_nonzero(~fresh)))
+        wheel, stamp, slip.values['slip_ratio'][answered],
+        slip.values['slip_angle'][answered], slip.values['camber'][answered],
+        load.values['normal_load'][which[answered]], speed,
+        stale=stale, unpaired=int(np.count_nonzero(lost)))
+
+
+def unpaired_slips(slip_stamps: np.ndarray, load_stamps: np.ndarray,
+                   speed_stamps: np.ndarray, load_timeout_ns: int,
+                   velocity_timeout_ns: int) -> np.ndarray:
+    """
+    Return which slips (sorted stamps, ns) the node drops as unpaired, by the node's rule.
+
+    The wheel's load and speed stamps (sorted; no speeds: empty) and the node's timeouts
+    (ns): :func:`~tire_force_node.messages.pairing.lost_in_order`.
+    """
+    return np.array(lost_in_order(slip_stamps.tolist(), load_stamps.tolist(),
+                                  speed_stamps.tolist(), load_timeout_ns,
+                                  velocity_timeout_ns), dtype=bool).reshape(-1)
 
 
 def _ns(timeout_s: float) -> int:
