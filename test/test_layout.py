@@ -16,7 +16,7 @@ ALLOWED = {
     'node': {'node', 'common', 'estimation', 'messages', 'models'},
     'bag': {'bag', 'common', 'messages'},
     'simulation': {'simulation', 'bag', 'messages', 'models', 'paper'},
-    'comparison': {'comparison', 'bag', 'common', 'messages', 'models', 'paper'},
+    'comparison': {'comparison', 'bag', 'common', 'estimation', 'messages', 'models', 'paper'},
     'replay': {'replay', 'bag', 'common', 'messages', 'models', 'node'},
     'calibration': {'calibration', 'estimation', 'common', 'models'},
     'car_logs': {'car_logs', 'bag', 'calibration', 'common', 'estimation', 'messages',

@@ -4,7 +4,10 @@
 Reads one or more bags (the node's input topics per wheel), evaluates each model (and each
 ``--variant``, a parameter file as the node loads it) on every sample, and compares them
 with a reference: a model (default ``magic_formula``), ``measured`` (the ``W/measured_force``
-topic) or ``recorded`` (the node's ``W/force`` outputs). Writes ``report.md``,
+topic), ``recorded`` (the node's ``W/force`` outputs) or ``observed`` (the forces observed
+from the car's motion by ``tire_force_estimate``: per axle and model the lateral force and
+the accelerations it predicts, :mod:`tire_force_node.comparison.observed_compare`; needs
+``--params-file``, the car). Writes ``report.md``,
 ``metrics.csv``, ``fleet.csv``, ``metrics.json`` and PNG plots into ``--out``. When a bag
 holds the node's outputs, they are checked against the offline evaluation of the model that
 was active. Several bags run in ``--workers`` processes or on a Dask cluster
@@ -17,7 +20,6 @@ from __future__ import annotations
 
 import argparse
 from dataclasses import dataclass, replace
-from functools import lru_cache
 from pathlib import Path
 import sys
 from typing import Any, Dict, List, Optional, Sequence, Tuple
@@ -30,9 +32,14 @@ from tire_force_node.bag.options import (add_window_options, finite, fleet_optio
 from tire_force_node.bag.store import atomic_directory, BagReader, check_output_dir
 from tire_force_node.common.param_file import model_from_params_file, ParamsFileError
 from tire_force_node.comparison import bag_comparison as comparing
+from tire_force_node.comparison import observed_compare as observing
 from tire_force_node.comparison.fleet import BagFailure, Part, ResultCache, run_each
+from tire_force_node.comparison.model_spec import built, model_spec, ModelSpec
+from tire_force_node.comparison.observed_bag import add_car_options, check_car, ObservedBagTask
+from tire_force_node.comparison.observed_report import write_observed_report
 from tire_force_node.comparison.report import write_report
-from tire_force_node.comparison.summary import BagResult, merge_parts, merge_results, Summary
+from tire_force_node.comparison.summary import BagResult, merge_parts, merge_results
+from tire_force_node.estimation.params_file import config_from_params_file
 from tire_force_node.models import make_model, MODEL_NAMES, TireModel
 
 TOOL = 'tire_force_compare'
@@ -49,8 +56,15 @@ def parse_args(argv: Optional[Sequence[str]]) -> argparse.Namespace:
     parser.add_argument('--out', type=Path, required=True,
                         help='report folder (created; a previous report there is replaced)')
     parser.add_argument('--reference', default='magic_formula',
-                        help='a model name or --variant label, "measured" or "recorded" '
-                        '(default magic_formula)')
+                        help='a model name or --variant label, "measured", "recorded" or '
+                        '"observed" (the axle forces observed from the car\'s motion in a '
+                        'bag of tire_force_estimate; needs --params-file) (default '
+                        'magic_formula)')
+    add_car_options(parser)
+    parser.add_argument('--with-measured', action='store_true',
+                        help="observed: also set the bags' W/measured_force (four wheels) "
+                        'against the observed forces, as if a model: how well the '
+                        'observation recovers measured (or simulated true) forces')
     parser.add_argument('--models', default=','.join(MODEL_NAMES),
                         help='comma-separated models to compare (default: all)')
     parser.add_argument('--variant', action='append', default=[], metavar='LABEL=PARAMS',
@@ -95,8 +109,8 @@ def _variants(specs: Sequence[str]) -> Dict[str, TireModel]:
         label = label.strip()
         if not sep or not label or not path:
             raise ToolError(f'--variant {spec!r}: expected LABEL=PATH.yaml')
-        if label in variants or label in MODEL_NAMES or label in (comparing.MEASURED,
-                                                                  comparing.RECORDED):
+        if label in variants or label in MODEL_NAMES or label in (
+                comparing.MEASURED, comparing.RECORDED, observing.OBSERVED):
             raise ToolError(f'--variant {spec!r}: label {label!r} is taken; choose another')
         _, model = model_from_params_file(path)
         variants[label] = model
@@ -113,7 +127,7 @@ def choose_models(args: argparse.Namespace) -> Tuple[Dict[str, TireModel], Optio
     candidates: Dict[str, TireModel] = {name: make_model(name) for name in names}
     candidates.update(_variants(args.variant))
     reference = args.reference
-    if reference in (comparing.MEASURED, comparing.RECORDED):
+    if reference in (comparing.MEASURED, comparing.RECORDED, observing.OBSERVED):
         return candidates, None
     if reference in candidates:
         reference_model = candidates.pop(reference)
@@ -121,26 +135,12 @@ def choose_models(args: argparse.Namespace) -> Tuple[Dict[str, TireModel], Optio
         reference_model = make_model(reference)
     else:
         raise ToolError(f'--reference {reference!r}: not a model, a --variant label, '
-                        f'{comparing.MEASURED!r} or {comparing.RECORDED!r}; models: '
+                        f'{comparing.MEASURED!r}, {comparing.RECORDED!r} or '
+                        f'{observing.OBSERVED!r}; models: '
                         f'{", ".join(MODEL_NAMES)}')
     if not candidates:
         raise ToolError('nothing to compare: every model is the reference')
     return candidates, reference_model
-
-
-#: A model as sent to a worker: (name, ((parameter, value), ...)); rebuilt there.
-ModelSpec = Tuple[str, Tuple[Tuple[str, Any], ...]]
-
-
-def model_spec(model: TireModel) -> ModelSpec:
-    """Return the picklable spec of ``model`` (its name and every parameter value)."""
-    return model.NAME, tuple(sorted(model.parameters.items()))
-
-
-@lru_cache(maxsize=None)
-def built(spec: ModelSpec) -> TireModel:
-    """Return the model of ``spec``, built once per process (a .tir file is read once)."""
-    return make_model(spec[0], **dict(spec[1]))
 
 
 @dataclass(frozen=True)
@@ -224,14 +224,88 @@ def _progress(done: int, total: int, path: str, what: str) -> None:
     print(f'{TOOL}: [{done}/{total}] {Path(path).name}: {what}', file=sys.stderr, flush=True)
 
 
-def run(args: argparse.Namespace) -> Tuple[Summary, List[Path]]:
-    """Run the comparison described by ``args``; return it and the files written."""
-    window = window_of(args)
-    models, reference_model = choose_models(args)
-    out = args.out
+def check_options(args: argparse.Namespace) -> None:
+    """Raise ``ToolError`` for options that do not go with ``--reference``."""
+    observed = args.reference == observing.OBSERVED
+    for given, option in ((args.params_file, '--params-file'),
+                          (args.with_measured, '--with-measured'),
+                          (args.joint_states != '/joint_states', '--joint-states')):
+        if given and not observed:
+            raise ToolError(f'{option} is for --reference {observing.OBSERVED}')
+    if observed and not args.params_file:
+        raise ToolError(f'--reference {observing.OBSERVED} needs --params-file CAR.yaml: the '
+                        'estimator parameters the bags were estimated with (geometry, mass, '
+                        'yaw inertia)')
+    if observed and args.wheels:
+        raise ToolError(f'--reference {observing.OBSERVED} compares the four wheels of the '
+                        '--params-file; --wheels does not apply')
+
+
+def _prepare_out(out: Path) -> None:
+    """Check that ``out`` may be (re)written: absent, empty or a previous report."""
     if out.exists() and out.is_dir() and not any(out.iterdir()):
         out.rmdir()  # an empty folder: nothing to keep
     check_output_dir(out, True, 'report.md', 'a comparison report')
+
+
+def _split(outcomes: Sequence[Any]) -> Tuple[List[Any], List[Tuple[str, str]]]:
+    """Return the bags' results and (path, error) of the failed; raise if all failed."""
+    failed = [(o.path, o.error) for o in outcomes if isinstance(o, BagFailure)]
+    results = [o for o in outcomes if not isinstance(o, BagFailure)]
+    if not results:
+        raise ToolError('; '.join(error for _, error in failed) if len(failed) == 1 else
+                        f'every bag failed ({len(failed)}): ' +
+                        '; '.join(error for _, error in failed))
+    return results, failed
+
+
+def run_observed(args: argparse.Namespace, models: Dict[str, TireModel]
+                 ) -> Tuple[observing.ObservedSummary, List[Path]]:
+    """Run the comparison against the observed forces; return it and the files written."""
+    window = window_of(args)
+    config, _ = config_from_params_file(args.params_file)
+    try:
+        check_car(config, f'--reference {observing.OBSERVED}')
+    except ValueError as error:
+        raise ToolError(str(error)) from None
+    _prepare_out(args.out)
+    reader = ObservedBagTask(config, args.namespace, args.joint_states, args.speed,
+                             args.load_timeout, args.velocity_timeout, window, not args.no_fast)
+    car = observing.Car(float(config.mass), float(config['vehicle.yaw_inertia']),
+                        0.5 * config['vehicle.air_density'] * config['vehicle.drag_area'])
+    task = observing.ObservedCompareTask(
+        reader, tuple((label, model_spec(m)) for label, m in models.items()), car,
+        args.with_measured)
+    cache = ResultCache(args.out.with_name(args.out.name + '.partial'), task)
+    if args.fresh:
+        cache.remove()
+    paths = [str(path) for path in args.bags]
+    results, failed = _split(run_each(task, [(path, None) for path in paths], args.workers,
+                                      args.scheduler, cache,
+                                      _progress if len(paths) > 1 else None))
+    try:
+        summary = observing.merge_observed(results, float(config.mass), failed, window)
+    except ToolError:
+        cache.remove()  # refused input: nothing to resume
+        raise
+    for note in summary.notes:
+        warn(TOOL, note)
+    with atomic_directory(args.out) as staging:
+        written = write_observed_report(summary, staging)
+    if not failed:
+        cache.remove()
+    return summary, [args.out / path.name for path in written]
+
+
+def run(args: argparse.Namespace) -> Tuple[Any, List[Path]]:
+    """Run the comparison described by ``args``; return it and the files written."""
+    check_options(args)
+    models, reference_model = choose_models(args)
+    if args.reference == observing.OBSERVED:
+        return run_observed(args, models)
+    window = window_of(args)
+    out = args.out
+    _prepare_out(out)
     task = CompareTask(args.reference,
                        tuple((label, model_spec(m)) for label, m in models.items()),
                        model_spec(reference_model) if reference_model else None,
@@ -254,13 +328,7 @@ def run(args: argparse.Namespace) -> Tuple[Summary, List[Path]]:
         task = replace(task, threads=args.workers // count)
     done = iter(run_each(task, [part for parts in plan for part in parts], args.workers,
                          args.scheduler, cache, _progress if len(paths) > 1 else None))
-    outcomes = [whole_bag([next(done) for _ in parts]) for parts in plan]
-    failed = [(o.path, o.error) for o in outcomes if isinstance(o, BagFailure)]
-    results = [o for o in outcomes if not isinstance(o, BagFailure)]
-    if not results:
-        raise ToolError('; '.join(error for _, error in failed) if len(failed) == 1 else
-                        f'every bag failed ({len(failed)}): ' +
-                        '; '.join(error for _, error in failed))
+    results, failed = _split([whole_bag([next(done) for _ in parts]) for parts in plan])
     summary = merge_results(results, failed, window)
     for note in summary.notes:
         warn(TOOL, note)

@@ -34,8 +34,8 @@ from tire_force_node.common.param_file import (DEFAULT_NODE_NAME, model_from_par
 from tire_force_node.comparison import bag_comparison as comparing
 from tire_force_node.comparison.bag_comparison import MEASURED
 from tire_force_node.comparison.fleet import BagFailure
+from tire_force_node.comparison.observed_bag import add_car_options
 from tire_force_node.estimation.params_file import config_from_params_file
-from tire_force_node.estimation.params_file import NODE_NAME as ESTIMATOR_NODE
 from tire_force_node.fitting.bag_source import read_bags
 from tire_force_node.fitting.data import (FitData, FitDataError, read_csv, reference_model,
                                           reference_sweep, SWEEPS)
@@ -93,13 +93,7 @@ def build_parser() -> argparse.ArgumentParser:
                         f'--bag: {MEASURED} (W/measured_force, the default) or {OBSERVED} '
                         "(the forces observed from the car's motion: AXLE/observed_force "
                         'and W/observed_force of tire_force_estimate; needs --params-file)')
-    source.add_argument('--params-file', metavar='CAR.yaml',
-                        help=f'{OBSERVED}: the estimator params file the bags were '
-                        'estimated with (geometry, mass, yaw inertia, wheel inertias), '
-                        f'its {ESTIMATOR_NODE} or /** section')
-    source.add_argument('--joint-states', default='/joint_states', metavar='TOPIC',
-                        help=f'{OBSERVED}: the JointState topic of the steering angles '
-                        '(default: %(default)s)')
+    add_car_options(source)
     source.add_argument('--reference-set', action='append', default=[],
                         metavar='NAME=VALUE', help='set a parameter of the reference, e.g. '
                         'tir_file=my_tire.tir; repeatable')

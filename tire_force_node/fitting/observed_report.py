@@ -87,17 +87,11 @@ def observed_fit_report(result: FitResult, data: ObservedFitData,
     return '\n'.join(lines)
 
 
-def axle_slip_angles(data: ObservedFitData) -> Tuple[np.ndarray, np.ndarray]:
-    """Return each axle's mean slip angle (N,), rad (front wheels: x > 0)."""
-    front = data.x > 0.0
-    return (data.slip_angle[:, front].mean(axis=1), data.slip_angle[:, ~front].mean(axis=1))
-
-
 def plot_observed(data: ObservedFitData, models: Sequence[Tuple[str, TireModel]],
                   path: PathLike, title: str) -> None:
     """Plot observed and predicted axle force against the axle's mean slip angle, PNG."""
     from tire_force_node.common.plotting import plt, save_figure
-    slips = axle_slip_angles(data)
+    slips = data.axle_slip_angles()
     figure, axes = plt.subplots(1, 2, figsize=(11, 4.2), sharey=True)
     predicted: List[Tuple[str, Tuple[np.ndarray, np.ndarray]]] = [
         (label, data.axle_forces(model)[:2]) for label, model in models]
