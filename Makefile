@@ -21,6 +21,11 @@ $(STAMP): setup.py setup.cfg package.xml requirements-ros.txt requirements-test.
 # The time (s from the start of the simulated drive) that splits it: fitted before, compared after.
 SPLIT ?= 15
 DRIVE_FITS := dugoff modified_dugoff magic_formula mf61
+# mf61 is adapted to the car the standard way: its .tir file's scaling factors fitted.
+FREE_mf61 := --free LMUX,LMUY,LKX,LKY
+# The car's parameters (geometry, mass, yaw and wheel inertias): what a real car's user gives.
+CAR := config/vehicle_pair.yaml
+VARIANTS = $(foreach m,$(DRIVE_FITS),--variant fitted_$(m)=$(OUT)/fit/$(m)_drive_fit.yaml)
 
 demo: $(STAMP)
 	$(BIN)/tire_force_paper --out $(OUT)/paper
@@ -29,35 +34,48 @@ demo: $(STAMP)
 	  --output $(OUT)/fit/modified_dugoff_paper_fit.yaml --report $(OUT)/fit/paper_fit.md \
 	  --plot $(OUT)/fit/paper_fit.png > /dev/null
 # A simulated car drives 25 s: accelerate, brake in a left turn, slalom; recorded as a real
-# stack records it (/joint_states, /imu, /odom with sensor noise) plus the true slip, load and
-# forces. Its tyre, the shipped car file with four scaling factors changed, is given to no
-# compared model.
+# stack records it (/joint_states with the wheels' drive and brake torques as effort, /imu,
+# /odom with sensor noise) plus the true slip, load and forces. Its tyre, the shipped car file
+# with four scaling factors changed, is given to no compared model.
 	$(BIN)/tire_force_make_bag $(OUT)/vehicle --scenario vehicle --overwrite
-	$(BIN)/tire_force_estimate $(OUT)/vehicle $(OUT)/estimated \
-	  --params-file config/vehicle_pair.yaml --overwrite
-# Every model fitted to the first $(SPLIT) s of the drive (accelerating, braking in the turn).
-	for model in $(DRIVE_FITS); do \
-	  $(BIN)/tire_force_fit --model $$model --bag $(OUT)/estimated --until $(SPLIT) \
-	    --output $(OUT)/fit/$${model}_drive_fit.yaml --report $(OUT)/fit/$${model}_drive_fit.md \
-	    > /dev/null || exit 1; \
-	done
-# The estimates replayed through the live node with two model switches, then every model,
-# fitted ones included, compared with the true forces on the part no fit has seen (the slalom),
-# and over the whole drive (for the figure).
+	$(BIN)/tire_force_estimate $(OUT)/vehicle $(OUT)/estimated --params-file $(CAR) --overwrite
+# As on a real car, which has no tyre force sensors: every model fitted to the forces observed
+# from the car's motion (axle lateral forces, driven and braked wheels' Fx) on the first
+# $(SPLIT) s (accelerating, braking in the turn).
+	$(foreach m,$(DRIVE_FITS),$(BIN)/tire_force_fit --model $(m) --bag $(OUT)/estimated \
+	  --reference observed --params-file $(CAR) --until $(SPLIT) $(FREE_$(m)) \
+	  --output $(OUT)/fit/$(m)_drive_fit.yaml --report $(OUT)/fit/$(m)_drive_fit.md \
+	  --plot $(OUT)/fit/$(m)_drive_fit.png > /dev/null &&) true
+# The estimates replayed through the live node with two model switches; then every model,
+# fitted ones included, ranked against the observed forces on the part no fit has seen (the
+# slalom).
 	$(BIN)/tire_force_replay $(OUT)/estimated $(OUT)/replayed \
 	  --params-file config/tire_force_node.yaml \
 	  --switch 9:dugoff --switch 17:modified_dugoff --overwrite
-	$(BIN)/tire_force_compare $(OUT)/replayed --reference measured --from $(SPLIT) \
-	  $(foreach m,$(DRIVE_FITS),--variant fitted_$(m)=$(OUT)/fit/$(m)_drive_fit.yaml) \
+	$(BIN)/tire_force_compare $(OUT)/replayed --reference observed --params-file $(CAR) \
+	  --from $(SPLIT) $(VARIANTS) \
 	  --variant paper_fitted_modified_dugoff=$(OUT)/fit/modified_dugoff_paper_fit.yaml \
 	  --out $(OUT)/report
-	$(BIN)/tire_force_compare $(OUT)/replayed --reference measured \
-	  $(foreach m,$(DRIVE_FITS),--variant fitted_$(m)=$(OUT)/fit/$(m)_drive_fit.yaml) \
+# Only now the simulator's true forces (W/measured_force): how good is the observed reference?
+# The observed axle forces against the true forces' sums, the observed-force fits against the
+# true forces on the unseen part, beside fits to the true forces themselves (the yardstick);
+# and the whole drive against the true forces (for the figure).
+	$(BIN)/tire_force_compare $(OUT)/replayed --reference observed --params-file $(CAR) \
+	  --models '' --with-measured --out $(OUT)/truth/observed > /dev/null
+	$(foreach m,$(DRIVE_FITS),$(BIN)/tire_force_fit --model $(m) --bag $(OUT)/estimated \
+	  --until $(SPLIT) $(FREE_$(m)) --output $(OUT)/truth/fit/$(m)_true_fit.yaml \
+	  > /dev/null &&) true
+	$(BIN)/tire_force_compare $(OUT)/replayed --reference measured --from $(SPLIT) \
+	  $(VARIANTS) $(foreach m,$(DRIVE_FITS),--variant true_fitted_$(m)=$(OUT)/truth/fit/$(m)_true_fit.yaml) \
+	  --out $(OUT)/truth/models
+	$(BIN)/tire_force_compare $(OUT)/replayed --reference measured $(VARIANTS) \
 	  --out $(OUT)/report_drive > /dev/null
-	@echo "Demo done. Every model on the unseen part ($(SPLIT) s on): $(OUT)/report/report.md;"
-	@echo "the whole drive: $(OUT)/report_drive/report.md; plots: $(OUT)/report*/*.png;"
-	@echo "bags: $(OUT)/vehicle (simulated), $(OUT)/estimated, $(OUT)/replayed (node outputs);"
-	@echo "fits: $(OUT)/fit; paper: $(OUT)/paper"
+	@echo "Demo done. Every model ranked against the observed forces on the unseen part"
+	@echo "($(SPLIT) s on): $(OUT)/report/report.md; how good the observed reference is, by the"
+	@echo "simulator's true forces: $(OUT)/truth/observed/report.md (observed against true sums),"
+	@echo "$(OUT)/truth/models/report.md (observed-force fits against the true forces); the whole"
+	@echo "drive: $(OUT)/report_drive/report.md; bags: $(OUT)/vehicle (simulated), $(OUT)/estimated,"
+	@echo "$(OUT)/replayed (node outputs); fits: $(OUT)/fit, $(OUT)/truth/fit; paper: $(OUT)/paper"
 
 test: $(STAMP)
 	$(BIN)/python -m pytest test

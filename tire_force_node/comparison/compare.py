@@ -121,7 +121,8 @@ def choose_models(args: argparse.Namespace) -> Tuple[Dict[str, TireModel], Optio
     """Return ({label: model} to compare, the reference model or None)."""
     names = [n.strip() for n in args.models.split(',') if n.strip()]
     unknown = [n for n in names if n not in MODEL_NAMES]
-    if unknown or not names:
+    # --models '' with --with-measured: the measured forces alone against the observed ones.
+    if unknown or not (names or args.with_measured):
         raise ToolError(f'--models: unknown {", ".join(unknown) or "(none given)"}; valid: '
                         f'{", ".join(MODEL_NAMES)}')
     candidates: Dict[str, TireModel] = {name: make_model(name) for name in names}
