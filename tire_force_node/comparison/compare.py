@@ -281,6 +281,10 @@ def run_observed(args: argparse.Namespace, models: Dict[str, TireModel]
     if args.fresh:
         cache.remove()
     paths = [str(path) for path in args.bags]
+    if args.scheduler is None and args.workers > len(paths):
+        # Keyed before: the threads change no table. Fewer bags than cores: each bag's
+        # models share the idle ones.
+        task = replace(task, threads=args.workers // len(paths))
     results, failed = _split(run_each(task, [(path, None) for path in paths], args.workers,
                                       args.scheduler, cache,
                                       _progress if len(paths) > 1 else None))

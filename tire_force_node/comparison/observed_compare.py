@@ -23,6 +23,7 @@ how well the observation recovers them. The tables of many bags merge exactly.
 
 from __future__ import annotations
 
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
 import math
 from pathlib import Path
@@ -170,6 +171,8 @@ class ObservedCompareTask:
     car: Car
     #: Also set the bag's W/measured_force against the observed forces.
     measured: bool = False
+    #: Threads evaluating the models (the cores a bag has to itself; no result changes).
+    threads: int = 1
 
     def __call__(self, path: str, _: object = None) -> ObservedBagResult:
         """Read the bag ``path`` and return its tables; raise ``BagError`` if unusable."""
@@ -178,7 +181,9 @@ class ObservedCompareTask:
             raise BagError(path, 'no instant with the inputs of all four wheels and both '
                            'observed axle forces')
         data = instants_of([columns], self.reader.config, path)
-        candidates = {label: data.wheel_forces(built(spec)) for label, spec in self.models}
+        with ThreadPoolExecutor(max(self.threads, 1)) as pool:  # numpy leaves the GIL
+            candidates = dict(zip([label for label, _ in self.models], pool.map(
+                lambda spec: data.wheel_forces(built(spec)), [s for _, s in self.models])))
         if self.measured:
             candidates[MEASURED_LABEL] = self._measured(path, columns.stamp)
         notes = [f'{path}: {columns.dropped} instant(s) without a sample of every wheel or '
