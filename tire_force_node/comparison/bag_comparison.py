@@ -133,7 +133,7 @@ def load_bag(path: Path, reference: str, namespace: str = '',
              wheels: Optional[Sequence[str]] = None, speed: Optional[float] = None,
              load_timeout: Optional[float] = None, fast: bool = True,
              velocity_timeout: Optional[float] = None, window: Optional[Window] = None,
-             require_samples: bool = True) -> BagInputs:
+             require_samples: bool = True, outputs: bool = True) -> BagInputs:
     """
     Read one bag for the comparison; raise ``BagError`` naming the file and topic.
 
@@ -146,6 +146,8 @@ def load_bag(path: Path, reference: str, namespace: str = '',
     after the bag's first sample (paired before the cut, so a sample's load may precede it).
     ``require_samples``: raise ``BagError`` when no wheel has a sample (off for a part of a
     bag's wheels: the whole bag is checked, ``NO_SAMPLES``; never with a window).
+    ``outputs`` False leaves the node's ``W/force`` and the simulated truth unread (the
+    inputs alone are wanted).
     """
     with BagReader(path) as bag:
         found = topics.wheels_in(list(bag.topics), namespace)
@@ -158,7 +160,7 @@ def load_bag(path: Path, reference: str, namespace: str = '',
         bag.require(topics.expected_topics(namespace, chosen, kinds),
                     'the expected topics', '--namespace or --wheels')
         optional = [kind for kind in ('velocity', 'force') + truth.TRUTH_KINDS
-                    if kind not in kinds]
+                    if kind not in kinds and (outputs or kind == 'velocity')]
         wanted = {topic: KINDS[TOPIC_KINDS[kind]]
                   for kind in kinds + optional for wheel in chosen
                   for topic in [topics.wheel_topic(namespace, wheel, kind)]

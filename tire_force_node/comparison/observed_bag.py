@@ -103,7 +103,7 @@ class ObservedBagTask:
         bag_path = Path(path)
         wheels = list(self.config.wheels)
         inputs = load_bag(bag_path, '', self.namespace, wheels, self.speed, self.load_timeout,
-                          self.fast, self.velocity_timeout, self.window)
+                          self.fast, self.velocity_timeout, self.window, outputs=False)
         axle_topics = [topics.wheel_topic(self.namespace, a, 'observed_force')
                        for a in topics.AXLES]
         wheel_topics = [topics.wheel_topic(self.namespace, w, 'observed_force')
