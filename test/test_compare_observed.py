@@ -14,6 +14,7 @@ import math
 from pathlib import Path
 
 import numpy as np
+from observed_test_utils import car_file, estimated_drive
 import pytest
 from rosbags.rosbag2 import Reader
 from tire_force_node.bag.store import TYPESTORE
@@ -22,8 +23,7 @@ from tire_force_node.common.param_file import write_params_file
 from tire_force_node.comparison import compare
 from tire_force_node.fitting import cli
 from tire_force_node.models import make_model
-from tire_force_node.simulation import make_bag, vehicle_sim
-import yaml
+from tire_force_node.simulation import vehicle_sim
 
 ROOT = Path(__file__).resolve().parents[1]
 PARAMS = ROOT / 'config' / 'vehicle_pair.yaml'
@@ -39,11 +39,7 @@ SPLIT = 15.0
 @pytest.fixture(scope='module')
 def drive(tmp_path_factory):
     """Return (the simulated bag, its estimate) of the demo's 25 s drive."""
-    folder = tmp_path_factory.mktemp('observed_compare')
-    assert make_bag.main([str(folder / 'vehicle'), '--scenario', 'vehicle']) == 0
-    assert estimate.main([str(folder / 'vehicle'), str(folder / 'estimated'),
-                          '--params-file', str(PARAMS)]) == 0
-    return folder / 'vehicle', folder / 'estimated'
+    return estimated_drive(tmp_path_factory.mktemp('observed_compare'))
 
 
 def _stamp(msg):
@@ -199,17 +195,6 @@ def test_the_simulated_log_has_the_effort_of_driven_and_braked_wheels(drive):
         pytest.approx(0.65 / 0.35, rel=0.02)
 
 
-def _car_file(tmp_path, **changes):
-    text = yaml.safe_load(PARAMS.read_text())
-    section = text['tire_slip_estimator']['ros__parameters']
-    for dotted, value in changes.items():
-        assert dotted in section, dotted
-        section[dotted] = value
-    path = tmp_path / 'car.yaml'
-    path.write_text(yaml.safe_dump(text))
-    return path
-
-
 def _run(tool, bag, car, tmp_path, *extra):
     """Run the compare or the fit with --reference observed; return (code, its output)."""
     if tool == 'compare':
@@ -234,7 +219,7 @@ BAD_CARS = [
 def test_a_bad_car_file_gives_one_line_and_writes_nothing(drive, tmp_path, capsys, tool,
                                                           changes, message):
     _, estimated = drive
-    car = _car_file(tmp_path, **changes)
+    car = car_file(tmp_path, **changes)
     before = set(tmp_path.iterdir())
     code, _ = _run(tool, estimated, car, tmp_path)
     err = capsys.readouterr().err.strip().splitlines()
@@ -262,7 +247,7 @@ def test_a_drive_without_lateral_excitation_is_refused_and_nothing_is_written(
 def test_a_bag_estimated_without_yaw_inertia_names_the_missing_topics(drive, tmp_path,
                                                                       capsys, tool):
     vehicle, _ = drive
-    blind = _car_file(tmp_path, **{'vehicle.yaw_inertia': 0.0})
+    blind = car_file(tmp_path, **{'vehicle.yaw_inertia': 0.0})
     assert estimate.main([str(vehicle), str(tmp_path / 'est'), '--params-file',
                           str(blind)]) == 0
     capsys.readouterr()

@@ -8,6 +8,7 @@ bad inputs the issue names and weakly determined parameters are checked.
 from pathlib import Path
 
 import numpy as np
+from observed_test_utils import car_file, estimated_drive
 import pytest
 from tire_force_node.car_logs import estimate
 from tire_force_node.common.param_file import model_from_params_file
@@ -17,7 +18,6 @@ from tire_force_node.fitting.problem import (fit_determined, FitError, resolve_b
                                              weak_parameters)
 from tire_force_node.models import make_model
 from tire_force_node.simulation import make_bag, vehicle_sim
-import yaml
 
 ROOT = Path(__file__).resolve().parents[1]
 PARAMS = ROOT / 'config' / 'vehicle_pair.yaml'
@@ -27,23 +27,7 @@ SCALING = ('LMUX', 'LMUY', 'LKX', 'LKY')
 @pytest.fixture(scope='module')
 def estimated(tmp_path_factory):
     """Return the demo's drive (25 s, sensor noise) estimated with the shipped car file."""
-    folder = tmp_path_factory.mktemp('observed_fit')
-    assert make_bag.main([str(folder / 'vehicle'), '--scenario', 'vehicle']) == 0
-    assert estimate.main([str(folder / 'vehicle'), str(folder / 'estimated'),
-                          '--params-file', str(PARAMS)]) == 0
-    return folder / 'estimated'
-
-
-def _car_file(tmp_path, **changes):
-    """Return a copy of the shipped car file with estimator parameters changed."""
-    text = yaml.safe_load(PARAMS.read_text())
-    section = text['tire_slip_estimator']['ros__parameters']  # flat keys, as generated
-    for dotted, value in changes.items():
-        assert dotted in section, dotted
-        section[dotted] = value
-    path = tmp_path / 'car.yaml'
-    path.write_text(yaml.safe_dump(text))
-    return path
+    return estimated_drive(tmp_path_factory.mktemp('observed_fit'))[1]
 
 
 def _fit(bag, out, *extra):
@@ -88,7 +72,7 @@ def test_a_parameter_the_drive_does_not_determine_is_kept_and_named(estimated, t
 ])
 def test_bad_car_files_give_one_line_and_no_fit(estimated, tmp_path, capsys, changes, message):
     out = tmp_path / 'fit.yaml'
-    car = _car_file(tmp_path, **changes)
+    car = car_file(tmp_path, **changes)
     assert cli.main(['--model', 'mf61', '--bag', str(estimated), '--reference', 'observed',
                      '--params-file', str(car), '-o', str(out)]) == 1
     err = capsys.readouterr().err.strip().splitlines()
@@ -99,7 +83,7 @@ def test_bad_car_files_give_one_line_and_no_fit(estimated, tmp_path, capsys, cha
 def test_a_bag_estimated_without_yaw_inertia_names_the_missing_topics(tmp_path, capsys):
     made = tmp_path / 'vehicle'
     assert make_bag.main([str(made), '--scenario', 'vehicle', '--duration', '4']) == 0
-    car = _car_file(tmp_path, **{'vehicle.yaw_inertia': 0.0})
+    car = car_file(tmp_path, **{'vehicle.yaw_inertia': 0.0})
     assert estimate.main([str(made), str(tmp_path / 'est'), '--params-file', str(car)]) == 0
     out = tmp_path / 'fit.yaml'
     assert _fit(tmp_path / 'est', out) == 1
