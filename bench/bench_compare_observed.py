@@ -21,12 +21,13 @@ from __future__ import annotations
 import argparse
 import os
 from pathlib import Path
+import resource
 import statistics
 import subprocess
 import sys
 import tempfile
 import time
-from typing import List, Sequence
+from typing import List, Sequence, Tuple
 
 from tire_force_node.common.share import executable
 
@@ -55,11 +56,14 @@ def compare_command(bag: Path, out: Path, reference: str) -> List[str]:
             *extra, '--out', str(out)]
 
 
-def timed(command: Sequence[str]) -> float:
-    """Return the wall-clock seconds of ``command`` (a fresh process; it must succeed)."""
+def timed(command: Sequence[str]) -> Tuple[float, float]:
+    """Return (wall-clock, CPU user + system) seconds of ``command`` (a fresh process)."""
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
     start = time.perf_counter()
     subprocess.run(command, check=True, capture_output=True)
-    return time.perf_counter() - start
+    wall = time.perf_counter() - start
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return wall, (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
 
 
 def load() -> str:
@@ -83,21 +87,23 @@ def main() -> int:
         folder.mkdir(parents=True, exist_ok=True)
         print(f'load average before: {load()}', flush=True)
         bag = make(folder, args.duration)
-        observed: List[float] = []
-        measured: List[float] = []
+        observed: List[Tuple[float, float]] = []
+        measured: List[Tuple[float, float]] = []
         for run in range(args.repeat):
             out = Path(scratch) / f'report_{run}'
             observed.append(timed(compare_command(bag, out / 'observed', 'observed')))
             measured.append(timed(compare_command(bag, out / 'measured', 'measured')))
-        seen, base = statistics.median(observed), statistics.median(measured)
+        seen, base = (statistics.median(w for w, _ in runs) for runs in (observed, measured))
+        seen_cpu, base_cpu = (statistics.median(c for _, c in runs)
+                              for runs in (observed, measured))
         print(f'log: {bag} ({args.duration:g} s, '
               f'{sum(f.stat().st_size for f in bag.iterdir()) / 1e6:.0f} MB on disk)')
-        print(f'tire_force_compare --reference observed: {seen:.2f} s (median of '
-              f'{args.repeat}: {", ".join(f"{s:.2f}" for s in observed)}); goal < '
-              f'{GOAL_S:g} s: {"met" if seen < GOAL_S else "NOT met"}')
-        print(f'baseline, --reference measured of the same log: {base:.2f} s (median of '
-              f'{args.repeat}: {", ".join(f"{s:.2f}" for s in measured)})')
-        print(f'observed / measured: {seen / base:.2f}')
+        print(f'tire_force_compare --reference observed: {seen:.2f} s wall, {seen_cpu:.2f} s '
+              f'CPU (medians of {args.repeat}: {", ".join(f"{w:.2f}" for w, _ in observed)} '
+              f's wall); goal < {GOAL_S:g} s: {"met" if seen < GOAL_S else "NOT met"}')
+        print(f'baseline, --reference measured of the same log: {base:.2f} s wall, '
+              f'{base_cpu:.2f} s CPU')
+        print(f'observed / measured: {seen / base:.2f} wall, {seen_cpu / base_cpu:.2f} CPU')
         print(f'load average after: {load()}')
     return 0
 
