@@ -215,3 +215,37 @@ def model_from_params_file(path: PathLike, node_name: Optional[str] = None
         return name, cls(**values)
     except ValueError as exc:  # relations between parameters
         raise ParamsFileError(f'{path}: parameters of model {name!r}: {exc}') from None
+
+
+def overrides_from_params_file(path: PathLike, node_name: Optional[str] = None
+                               ) -> Dict[str, Any]:
+    """
+    Return the file's wheel and axle overrides of its model: {``SCOPE.MODEL.PARAM``: value}.
+
+    Each scope's set (its overrides over the file's shared values) is validated as the
+    node validates it (:mod:`tire_force_node.common.wheel_parameters` resolves them per
+    wheel). Raises ``ParamsFileError`` naming the key.
+    """
+    name, shared = model_parameters_from_file(path, node_name)
+    specs = {spec.name: spec for spec in model_class(name).PARAMETERS}
+    found: Dict[str, Any] = {}
+    for key, value in read_node_parameters(path, node_name).items():
+        parts = key.split('.')
+        if len(parts) != 3 or parts[1] != name:
+            continue
+        where = f'{path}: key {ROS_PARAMETERS}.{key}'
+        if parts[2] not in specs:
+            raise ParamsFileError(f'{where}: unknown parameter of model {name!r}; '
+                                  f'known: {", ".join(specs)}')
+        try:
+            specs[parts[2]].validate(value)
+        except ValueError as exc:
+            raise ParamsFileError(f'{where}: {exc}') from None
+        found[key] = value
+    for scope in dict.fromkeys(key.split('.')[0] for key in found):
+        own = {key.split('.')[2]: v for key, v in found.items() if key.startswith(scope + '.')}
+        try:
+            model_class(name)(**{**shared, **own})
+        except ValueError as exc:
+            raise ParamsFileError(f'{path}: parameters of {scope}.{name}: {exc}') from None
+    return found

@@ -8,7 +8,8 @@ small tables (``summary.BagResult``): error sums per wheel, linear-region counts
 plots' decimated data. The reference is a model (any name or
 variant), ``measured`` (``W/measured_force``) or ``recorded`` (the node's ``W/force``),
 matched to the samples by stamp. When the bag holds the node's outputs, they are checked
-against the offline evaluation of the model that was active at each stamp.
+against the offline evaluation of the model that was active at each stamp. A label (or the
+reference) may give some wheels their own model (a variant's wheel and axle overrides).
 """
 
 from __future__ import annotations
@@ -256,8 +257,8 @@ def _node_outputs_of(bag: BagInputs, wheel: str) -> Optional[Dict[str, np.ndarra
     return columns
 
 
-def _peak_grids(bag: BagInputs, models: Mapping[str, TireModel],
-                pool: ThreadPoolExecutor) -> Dict[str, PeakGrid]:
+def _peak_grids(bag: BagInputs, models: Mapping[Any, TireModel],
+                pool: ThreadPoolExecutor) -> Dict[Any, PeakGrid]:
     """Return each model's peak grid over every wheel's samples of ``bag`` (in ``pool``)."""
     every = [s for s in bag.samples.values() if len(s)]
     if not every:
@@ -298,9 +299,13 @@ def _model_tables(model: TireModel, grid: Optional[PeakGrid], samples: WheelSamp
         {f: component(forces, f) for f in ('fx', 'fy')})
 
 
+#: Per label (or the reference's name) the wheels with a model of their own.
+WheelModels = Mapping[str, Mapping[str, TireModel]]
+
+
 def summarize(bag: BagInputs, models: Mapping[str, TireModel], reference: str,
               reference_model: Optional[TireModel] = None, draw: bool = True,
-              threads: int = 1) -> BagResult:
+              threads: int = 1, wheel_models: Optional[WheelModels] = None) -> BagResult:
     """
     Evaluate ``models`` ({label: model}) on ``bag`` against ``reference``; return the tables.
 
@@ -308,17 +313,21 @@ def summarize(bag: BagInputs, models: Mapping[str, TireModel], reference: str,
     a wheel's models are evaluated in ``threads`` threads (numpy leaves the interpreter
     lock while it computes), each model's tables by itself, so the result is the same for
     any number. With ``draw`` the time-series figure is drawn, else its envelopes are
-    returned (for a bag done in parts: ``summary.merge_parts``).
+    returned (for a bag done in parts: ``summary.merge_parts``). ``wheel_models``: the
+    wheels that a label (or ``reference``) computes with a model of their own.
     """
     with ThreadPoolExecutor(max(threads, 1)) as pool:
-        return _summarize(bag, models, reference, reference_model, draw, pool)
+        return _summarize(bag, models, reference, reference_model, draw, pool,
+                          wheel_models or {})
 
 
 def _summarize(bag: BagInputs, models: Mapping[str, TireModel], reference: str,
                reference_model: Optional[TireModel], draw: bool,
-               pool: ThreadPoolExecutor) -> BagResult:
+               pool: ThreadPoolExecutor, wheel_models: WheelModels) -> BagResult:
     labels = list(models)
-    grids = _peak_grids(bag, models, pool)
+    own = {(label, wheel): model for label, wheels in wheel_models.items()
+           for wheel, model in wheels.items() if label in models}
+    grids = _peak_grids(bag, {**models, **own}, pool)
     sums: Dict[Tuple[str, str, str], ErrorSums] = {}
     linear: Dict[Tuple[str, str], int] = {}
     errors: Dict[Tuple[str, str], List[SparseHistogram]] = {
@@ -329,13 +338,15 @@ def _summarize(bag: BagInputs, models: Mapping[str, TireModel], reference: str,
     stop = max((int(s.stamp[-1]) for s in bag.samples.values() if len(s)), default=0)
     for wheel in bag.wheels:
         samples = bag.samples[wheel]
-        ref, has_ref = _reference_forces(bag, wheel, reference_model, samples)
+        ref, has_ref = _reference_forces(
+            bag, wheel, wheel_models.get(reference, {}).get(wheel, reference_model), samples)
         chosen = samples if np.all(has_ref) else samples.select(has_ref)
         time = (samples.stamp - start) / NS_PER_S
         series: Dict[Tuple[str, str], np.ndarray] = {('reference', f): ref[f]
                                                      for f in ('fx', 'fy')}
-        tables = pool.map(_model_tables, models.values(), map(grids.get, labels),
-                          repeat(samples), repeat(ref), repeat(has_ref))
+        keys = [(label, wheel) if (label, wheel) in own else label for label in labels]
+        tables = pool.map(_model_tables, [own.get(k, models.get(k)) for k in keys],
+                          map(grids.get, keys), repeat(samples), repeat(ref), repeat(has_ref))
         for label, table in zip(labels, tables):
             linear[wheel, label] = table.linear
             for name in COMPONENTS:

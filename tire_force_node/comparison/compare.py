@@ -28,7 +28,9 @@ from tire_force_node.bag.errors import (BagError, fail, interrupted, sigterm_as_
 from tire_force_node.bag.options import (add_window_options, finite, fleet_options, namespace,
                                          ToolParser, wheel_list, window_of)
 from tire_force_node.bag.store import atomic_directory, BagReader, check_output_dir
-from tire_force_node.common.param_file import model_from_params_file, ParamsFileError
+from tire_force_node.common.param_file import (model_from_params_file,
+                                               overrides_from_params_file, ParamsFileError)
+from tire_force_node.common.wheel_parameters import wheel_models_from_values
 from tire_force_node.comparison import bag_comparison as comparing
 from tire_force_node.comparison.fleet import BagFailure, Part, ResultCache, run_each
 from tire_force_node.comparison.report import write_report
@@ -88,8 +90,9 @@ def parse_args(argv: Optional[Sequence[str]]) -> argparse.Namespace:
     return parser.parse_args(argv)
 
 
-def _variants(specs: Sequence[str]) -> Dict[str, TireModel]:
-    variants = {}
+def _variants(specs: Sequence[str]) -> Tuple[Dict[str, TireModel], Dict[str, Overrides]]:
+    """Return each variant's shared model and its wheel and axle overrides, by label."""
+    variants, overrides = {}, {}
     for spec in specs:
         label, sep, path = spec.partition('=')
         label = label.strip()
@@ -100,21 +103,26 @@ def _variants(specs: Sequence[str]) -> Dict[str, TireModel]:
             raise ToolError(f'--variant {spec!r}: label {label!r} is taken; choose another')
         _, model = model_from_params_file(path)
         variants[label] = model
-    return variants
+        found = overrides_from_params_file(path)
+        if found:
+            overrides[label] = tuple(sorted(found.items()))
+    return variants, overrides
 
 
-def choose_models(args: argparse.Namespace) -> Tuple[Dict[str, TireModel], Optional[TireModel]]:
-    """Return ({label: model} to compare, the reference model or None)."""
+def choose_models(args: argparse.Namespace
+                  ) -> Tuple[Dict[str, TireModel], Optional[TireModel], Dict[str, Overrides]]:
+    """Return ({label: model} to compare, the reference model or None, the overrides)."""
     names = [n.strip() for n in args.models.split(',') if n.strip()]
     unknown = [n for n in names if n not in MODEL_NAMES]
     if unknown or not names:
         raise ToolError(f'--models: unknown {", ".join(unknown) or "(none given)"}; valid: '
                         f'{", ".join(MODEL_NAMES)}')
     candidates: Dict[str, TireModel] = {name: make_model(name) for name in names}
-    candidates.update(_variants(args.variant))
+    variants, overrides = _variants(args.variant)
+    candidates.update(variants)
     reference = args.reference
     if reference in (comparing.MEASURED, comparing.RECORDED):
-        return candidates, None
+        return candidates, None, overrides
     if reference in candidates:
         reference_model = candidates.pop(reference)
     elif reference in MODEL_NAMES:
@@ -125,11 +133,13 @@ def choose_models(args: argparse.Namespace) -> Tuple[Dict[str, TireModel], Optio
                         f'{", ".join(MODEL_NAMES)}')
     if not candidates:
         raise ToolError('nothing to compare: every model is the reference')
-    return candidates, reference_model
+    return candidates, reference_model, overrides
 
 
 #: A model as sent to a worker: (name, ((parameter, value), ...)); rebuilt there.
 ModelSpec = Tuple[str, Tuple[Tuple[str, Any], ...]]
+#: A variant's wheel and axle overrides: ((``SCOPE.MODEL.PARAM``, value), ...).
+Overrides = Tuple[Tuple[str, Any], ...]
 
 
 def model_spec(model: TireModel) -> ModelSpec:
@@ -161,6 +171,8 @@ class CompareTask:
     threads: int = 1
     #: Draw a whole bag's time series in its work (else with the report's other figures).
     draw: bool = True
+    #: Per label (or the reference's name) its variant's wheel and axle overrides.
+    overrides: Tuple[Tuple[str, Overrides], ...] = ()
 
     def __call__(self, path: str, wheels: Optional[Tuple[str, ...]] = None) -> BagResult:
         """Read the bag ``path`` (only ``wheels``: a part of it) and return its tables."""
@@ -171,14 +183,22 @@ class CompareTask:
                                  self.window, require_samples=whole)
         models = {label: built(spec) for label, spec in self.models}
         reference = built(self.reference_model) if self.reference_model else None
+        shared = {**models, self.reference: reference}
+        # Resolved as the node resolves them, over the bag's wheels (a whole bag's:
+        # plan_parts keeps a bag with overrides whole).
+        wheel_models = {label: wheel_models_from_values(
+            {**{f'{shared[label].NAME}.{k}': v for k, v in shared[label].parameters.items()},
+             **dict(found)}, shared[label].NAME, bag.wheels, shared[label])
+            for label, found in self.overrides if shared.get(label) is not None}
         return comparing.summarize(bag, models, self.reference, reference,
                                    draw=whole and self.draw,
-                                   threads=self.threads)
+                                   threads=self.threads, wheel_models=wheel_models)
 
 
-def plan_parts(paths: Sequence[str], args: argparse.Namespace) -> List[List[Part]]:
+def plan_parts(paths: Sequence[str], args: argparse.Namespace,
+               keep_whole: bool = False) -> List[List[Part]]:
     """
-    Return the work per bag: one part, or parts of its wheels.
+    Return the work per bag: one part, or parts of its wheels (``keep_whole``: one part).
 
     Split when there are fewer bags than --workers (unless ``--whole-bags``), so one long
     bag (``SPLIT_MESSAGES`` or more) still reads and evaluates on every core of this
@@ -188,7 +208,7 @@ def plan_parts(paths: Sequence[str], args: argparse.Namespace) -> List[List[Part
     per_bag = args.workers // len(paths)
     # A window is cut from the bag's first sample: the whole bag's, never a part's.
     if args.scheduler is not None or per_bag < 2 or args.whole_bags or \
-            window_of(args) is not None:
+            window_of(args) is not None or keep_whole:
         return [[(path, None)] for path in paths]
     plan: List[List[Part]] = []
     for path in paths:
@@ -227,7 +247,7 @@ def _progress(done: int, total: int, path: str, what: str) -> None:
 def run(args: argparse.Namespace) -> Tuple[Summary, List[Path]]:
     """Run the comparison described by ``args``; return it and the files written."""
     window = window_of(args)
-    models, reference_model = choose_models(args)
+    models, reference_model, overrides = choose_models(args)
     out = args.out
     if out.exists() and out.is_dir() and not any(out.iterdir()):
         out.rmdir()  # an empty folder: nothing to keep
@@ -237,14 +257,15 @@ def run(args: argparse.Namespace) -> Tuple[Summary, List[Path]]:
                        model_spec(reference_model) if reference_model else None,
                        args.namespace,
                        tuple(args.wheels) if args.wheels else None, args.speed,
-                       args.load_timeout, args.velocity_timeout, not args.no_fast, window)
+                       args.load_timeout, args.velocity_timeout, not args.no_fast, window,
+                       overrides=tuple(sorted(overrides.items())))
     # Keyed before the threads and drawing are set: they change no table, so a run with
     # other --workers reuses it.
     cache = ResultCache(out.with_name(out.name + '.partial'), task)
     if args.fresh:
         cache.remove()
     paths = [str(path) for path in args.bags]
-    plan = plan_parts(paths, args)
+    plan = plan_parts(paths, args, keep_whole=bool(overrides))  # an axle needs its wheels
     count = sum(len(parts) for parts in plan)
     if args.scheduler is None and (args.workers == 1 or count == 1):
         # The work runs in this process: its figure is drawn beside the report's others.

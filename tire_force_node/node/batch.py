@@ -64,3 +64,42 @@ def clamped_inputs(model: TireModel, samples: Sequence[Sample],
         return [()] * len(samples)
     return [tuple(name for name, n in model.clamp_counts(*sample).items() if n)
             for sample in samples]
+
+
+def evaluate_each(models: Sequence[TireModel], samples: Sequence[Sample],
+                  inputs: np.ndarray) -> List[Union[Forces, str]]:
+    """
+    Return :func:`evaluate`'s answer per sample, each sample with its own model.
+
+    ``models[i]`` is sample i's (a wheel's own parameter set); each distinct model object
+    is evaluated once, on its samples' columns of ``inputs``.
+    """
+    if all(model is models[0] for model in models):
+        return evaluate(models[0], samples, inputs)
+    results: List[Union[Forces, str]] = [''] * len(samples)
+    for model, index in _groups(models):
+        part = evaluate(model, [samples[i] for i in index], inputs[:, index])
+        for i, result in zip(index, part):
+            results[i] = result
+    return results
+
+
+def clamped_each(models: Sequence[TireModel], samples: Sequence[Sample],
+                 inputs: np.ndarray) -> List[Tuple[str, ...]]:
+    """Return :func:`clamped_inputs` per sample, each sample with its own model."""
+    if all(model is models[0] for model in models):
+        return clamped_inputs(models[0], samples, inputs)
+    names: List[Tuple[str, ...]] = [()] * len(samples)
+    for model, index in _groups(models):
+        part = clamped_inputs(model, [samples[i] for i in index], inputs[:, index])
+        for i, clamped in zip(index, part):
+            names[i] = clamped
+    return names
+
+
+def _groups(models: Sequence[TireModel]) -> List[Tuple[TireModel, List[int]]]:
+    """Return (model, indices of its samples) per distinct model object, in first order."""
+    groups: dict = {}
+    for i, model in enumerate(models):
+        groups.setdefault(id(model), (model, []))[1].append(i)
+    return list(groups.values())

@@ -24,7 +24,8 @@ over :data:`tire_force_node.models.MODEL_CLASSES` (see
 on-set callback, which builds the new immutable :class:`NodeState`; it replaces the old
 one in the post-set callback, once rclpy has accepted the set. Messages and parameter
 services run in one SingleThreadedExecutor, so a message sees either the old or the new
-state.
+state. A wheel's or axle's override of a model parameter (``rear_left.mf61.tir_file``) gives
+that wheel its own model object; a batch calls each object once, on its wheels' slips.
 
 A slip is paired with the load and speed of its own stamp (:mod:`wheel_inputs`); when the
 executor takes it before a load or speed of its stamp that is due, it is held until that
@@ -53,7 +54,7 @@ from typing import Any, Dict, List, Optional, Sequence, Set, Tuple
 
 from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import TwistStamped, Vector3Stamped, WrenchStamped
-from rcl_interfaces.msg import SetParametersResult
+from rcl_interfaces.msg import ParameterDescriptor, SetParametersResult
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from rclpy.parameter import Parameter
@@ -70,6 +71,7 @@ from tire_force_node.node.parameters import (check_wheels, NodeState, ParameterT
                                              setting_descriptor, SETTINGS)
 from tire_force_node.node.raw_endpoints import (NO_PUBLISHER_EVENTS, NO_SUBSCRIPTION_EVENTS,
                                                 qos_profile, read_input, take_waiting)
+from tire_force_node.node.runtime_overrides import set_with_new_overrides
 from tire_force_node.node.serve import serve
 from tire_force_node.node.wheel_state import HeldSlip, QueuedSlip, Wheel
 
@@ -118,12 +120,20 @@ class TireForceNode(Node):
         self._table = ParameterTable(wheels)
         self.declare_parameters('', [d for d in self._table.declarations()
                                      if d[0] != 'wheels'])
-        values = {name: self.get_parameter(name).value for name in self._table.defaults()}
+        # A wheel's or axle's override exists only where one is given (-p, params file).
+        overrides = [name for name in sorted(self._parameter_overrides)
+                     if self._table.override(name) is not None]
+        self.declare_parameters('', [(name, self._parameter_overrides[name].value,
+                                      self._table.override_descriptor(name))
+                                     for name in overrides])
+        values = {name: self.get_parameter(name).value
+                  for name in list(self._table.defaults()) + overrides}
         self._state = self._table.build(values)
         self._declaring = False
         self._warn_unmatched_overrides()
         if services:  # rclpy's, knowing the estimator's names (ros2 param load of the pair)
-            self._parameter_service = force_node_services(self, wheels)
+            self._parameter_service = force_node_services(self, wheels,
+                                                          self._set_new_overrides)
 
         self._clock = self.get_clock()
         input_qos = qos_profile(values['input_reliability'], values['input_depth'])
@@ -180,6 +190,16 @@ class TireForceNode(Node):
                 self.get_logger().warning(
                     f'parameter override {name!r} matches no parameter of this node: '
                     'ignored (see tire_force_node --help)')
+
+    def _declarable(self, name: str) -> Optional[ParameterDescriptor]:
+        """Return the descriptor of an override not declared yet (set at runtime), or None."""
+        if self.has_parameter(name) or self._table.override(name) is None:
+            return None
+        return self._table.override_descriptor(name)
+
+    def _set_new_overrides(self, parameters: List[Parameter]) -> Optional[SetParametersResult]:
+        return set_with_new_overrides(self, self._table, self._state, self._declarable,
+                                      parameters)
 
     def _validate_parameters(self, parameters: List[Parameter]) -> SetParametersResult:
         """
@@ -434,12 +454,13 @@ class TireForceNode(Node):
         state = items[0].state
         samples = [item.sample for item in items]
         inputs = batch.columns(samples)
-        results = batch.evaluate(state.model, samples, inputs)
-        clamped = batch.clamped_inputs(state.model, samples, inputs)
-        for item, result, names in zip(items, results, clamped):
+        models = [state.model_of(item.wheel.name) for item in items]
+        results = batch.evaluate_each(models, samples, inputs)
+        clamped = batch.clamped_each(models, samples, inputs)
+        for item, model, result, names in zip(items, models, results, clamped):
             wheel = item.wheel
             if isinstance(result, str):
-                self._model_error(item, state.model, result)
+                self._model_error(item, model, result)
                 continue
             if names:
                 self._problem(wheel, 'clamped', f'{wheel.name}/slip at '
@@ -449,8 +470,10 @@ class TireForceNode(Node):
             wheel.counters.outputs += 1
         if not state.publish_all_models:
             return
-        for name, model in state.models.items():
-            for item, result in zip(items, batch.evaluate(model, samples, inputs)):
+        for name in state.models:
+            models = [state.wheel_models[item.wheel.name][name] for item in items]
+            for item, model, result in zip(items, models,
+                                           batch.evaluate_each(models, samples, inputs)):
                 publisher = item.wheel.per_model.get(name)
                 if isinstance(result, str):
                     self._model_error(item, model, result)

@@ -10,12 +10,13 @@ that is not this node's but is one its partner declares with ``successful`` and 
 parameter event), and a read-only parameter given its current value with ``unchanged
 (read-only)``. Every other request is rclpy's own: a misspelt name still fails as "not
 declared", a read-only one given a new value still fails, and the on-set callbacks
-validate the rest.
+validate the rest. A force node's new wheel or axle override (not declared until it is
+first given) is set through :mod:`tire_force_node.node.runtime_overrides`.
 """
 
 from __future__ import annotations
 
-from typing import Any, Collection, List, Sequence
+from typing import Any, Callable, Collection, List, Optional, Sequence
 
 from rcl_interfaces.msg import SetParametersResult
 from rclpy.exceptions import ParameterNotDeclaredException
@@ -27,6 +28,10 @@ from tire_force_node.estimation.parameters import specs_for
 from tire_force_node.estimation.params_file import NODE_NAME as ESTIMATOR
 from tire_force_node.node.parameters import ParameterTable
 
+#: Sets a list of parameters holding one to declare first and returns the result, or
+#: returns None when the list holds none (then rclpy sets it as usual).
+NewSetter = Callable[[List[Parameter]], Optional[SetParametersResult]]
+
 
 def _plain(value: Any) -> Any:
     """Return ``value`` with sequences as lists, so a tuple and a list of it compare equal."""
@@ -37,15 +42,18 @@ def _plain(value: Any) -> Any:
 class PairParameterService(ParameterService):
     """rclpy's parameter services, knowing the pair partner's parameter names."""
 
-    def __init__(self, node: Node, partner: str, partner_names: Collection[str]) -> None:
+    def __init__(self, node: Node, partner: str, partner_names: Collection[str],
+                 set_new: Optional[NewSetter] = None) -> None:
         """
         Create the six standard parameter services of ``node``.
 
         :param partner: the partner node's name (in the same namespace).
         :param partner_names: the parameters the partner declares.
+        :param set_new: sets a list holding a parameter to declare first (else None).
         """
         self._partner = f'{node.get_namespace().rstrip("/")}/{partner}'
         self._partner_names = frozenset(partner_names)
+        self._set_new = set_new or (lambda parameters: None)
         super().__init__(node)
 
     def _skip_reason(self, node: Node, parameter: Parameter) -> str:
@@ -69,7 +77,8 @@ class PairParameterService(ParameterService):
                 response.results.append(SetParametersResult(successful=True, reason=reason))
                 continue
             try:
-                result = node.set_parameters_atomically([parameter])
+                result = self._set_new([parameter]) or \
+                    node.set_parameters_atomically([parameter])
             except ParameterNotDeclaredException as error:
                 result = SetParametersResult(successful=False, reason=str(error))
             response.results.append(result)
@@ -88,7 +97,7 @@ class PairParameterService(ParameterService):
             response.result = SetParametersResult(successful=True, reason=note)
             return response
         try:
-            response.result = node.set_parameters_atomically(kept)
+            response.result = self._set_new(kept) or node.set_parameters_atomically(kept)
         except ParameterNotDeclaredException as error:
             response.result = SetParametersResult(successful=False, reason=str(error))
         if note:
@@ -102,12 +111,13 @@ def estimator_services(node: Node, wheels: Sequence[str]) -> PairParameterServic
     return PairParameterService(node, FORCE_NODE, names)
 
 
-def force_node_services(node: Node, wheels: Sequence[str]) -> PairParameterService:
+def force_node_services(node: Node, wheels: Sequence[str],
+                        set_new: Optional[NewSetter] = None) -> PairParameterService:
     """
-    Return the parameter services of a force node with ``wheels``.
+    Return the parameter services of a force node with ``wheels`` (``set_new``: its overrides).
 
     A force node of other than four wheels has no estimator partner (the estimator needs
     four): it knows no partner's names then, and answers as rclpy does.
     """
     names = specs_for(wheels) if len(wheels) == 4 else ()
-    return PairParameterService(node, ESTIMATOR, names)
+    return PairParameterService(node, ESTIMATOR, names, set_new)

@@ -12,6 +12,11 @@ object built and validated by the library) and applies a set of changes to a sta
 nothing: either every change is valid and a new state comes back, or ``ValueError`` names
 the first bad parameter and the old state is untouched. The node builds the new state in its
 on-set-parameters callback and swaps it in once rclpy has accepted the set.
+
+A wheel's or an axle's override of a model parameter (``rear_left.mf61.tir_file``,
+``front_axle.dugoff.mu0``; :mod:`tire_force_node.common.wheel_parameters` resolves them)
+is checked as the shared one is and gives that wheel its own model object; an override
+set to None (``ros2 param delete``) is removed, and the wheel takes the shared value again.
 """
 
 from __future__ import annotations
@@ -24,6 +29,8 @@ from typing import Any, Dict, Iterator, Mapping, Optional, Sequence, Tuple
 import numpy as np
 from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor
 from tire_force_node.common.text import quote
+from tire_force_node.common.wheel_parameters import (AXLES, Override, parse_override,
+                                                     wheel_models)
 from tire_force_node.models import model_class, MODEL_CLASSES, MODEL_NAMES
 from tire_force_node.models.base import Parameter, TireModel
 
@@ -223,14 +230,15 @@ def check_wheels(wheels: Sequence[str]) -> Tuple[str, ...]:
         raise ValueError('wheels: at least one wheel name is needed')
     if len(wheels) > MAX_WHEELS:
         raise ValueError(f'wheels: at most {MAX_WHEELS} wheels, got {len(wheels)}')
-    reserved = set(SETTINGS) | set(MODEL_CLASSES)
+    reserved = set(SETTINGS) | set(MODEL_CLASSES) | set(AXLES)
     for wheel in wheels:
         if (not isinstance(wheel, str) or len(wheel) > MAX_WHEEL_NAME_CHARS
                 or not WHEEL_NAME.match(wheel)):
             raise ValueError(f'wheels: {quote(wheel)} is not a valid wheel name (a letter, '
                              f'then letters, digits or _; at most {MAX_WHEEL_NAME_CHARS})')
         if wheel in reserved:
-            raise ValueError(f'wheels: {wheel!r} is reserved (a parameter or model name)')
+            raise ValueError(f'wheels: {wheel!r} is reserved (a parameter, model or axle '
+                             'name)')
     duplicates = sorted({w for w in wheels if wheels.count(w) > 1})
     if duplicates:
         raise ValueError(f'wheels: duplicate name(s) {", ".join(duplicates)}')
@@ -242,12 +250,15 @@ class NodeState:
     """
     Everything a message is computed with, as one immutable snapshot.
 
-    ``values`` holds every parameter the table manages (ROS name -> value); ``models`` one
-    validated model object per model name, built from its ``<model>.*`` values.
+    ``values`` holds every parameter the table manages (ROS name -> value, the overrides
+    that are set); ``models`` one validated model object per model name, built from its
+    shared ``<model>.*`` values; ``wheel_models`` per wheel and model name the object that
+    wheel is computed with (the shared one unless the wheel or its axle overrides it).
     """
 
     values: Mapping[str, Any]
     models: Mapping[str, TireModel]
+    wheel_models: Mapping[str, Mapping[str, TireModel]]
 
     @property
     def active(self) -> str:
@@ -284,6 +295,10 @@ class NodeState:
         """Return whether ``W/force/<model>`` is published for every model."""
         return self.values['publish_all_models']
 
+    def model_of(self, wheel: str) -> TireModel:
+        """Return the active model object of ``wheel`` (its overrides applied)."""
+        return self.wheel_models[wheel][self.values['model']]
+
     def frame_id(self, wheel: str) -> str:
         """Return the frame_id of a wheel's outputs."""
         return self.values[frame_id_name(wheel)]
@@ -301,8 +316,28 @@ class ParameterTable:
         self._frame_ids = {frame_id_name(w): w for w in self.wheels}
 
     def manages(self, name: str) -> bool:
-        """Return whether ``name`` is one of this table's parameters."""
-        return name in SETTINGS or name in self._model_specs or name in self._frame_ids
+        """Return whether ``name`` is one of this table's parameters (or an override)."""
+        return (name in SETTINGS or name in self._model_specs or name in self._frame_ids
+                or self.override(name) is not None)
+
+    def override(self, name: str) -> Optional[Override]:
+        """Return the wheel's or axle's override ``name`` is, or None."""
+        return parse_override(name, self.wheels) if name.count('.') == 2 else None
+
+    def override_descriptor(self, name: str) -> ParameterDescriptor:
+        """
+        Return the descriptor of the override ``name``: the shared one's, dynamically typed.
+
+        Dynamic typing lets ``ros2 param delete`` remove it (a static parameter cannot be
+        undeclared); the values are still checked as the shared parameter's.
+        """
+        found = self.override(name)
+        model, spec = self._model_specs[found.shared]
+        descriptor = model_parameter_descriptor(model, spec)
+        descriptor.description = (f'{found.scope} only (unset: the shared {found.shared}); '
+                                  + descriptor.description)
+        descriptor.dynamic_typing = True
+        return descriptor
 
     def declarations(self) -> Iterator[Tuple[str, Any, ParameterDescriptor]]:
         """Yield (name, default, descriptor) of every parameter, ``wheels`` first."""
@@ -324,8 +359,11 @@ class ParameterTable:
         if isinstance(value, str) and len(value) > MAX_STRING_CHARS:
             raise ValueError(f'{name}: at most {MAX_STRING_CHARS} characters, got '
                              f'{len(value)}')
-        if name in self._model_specs:
-            spec = self._model_specs[name][1]
+        found = self.override(name) if name not in self._model_specs else None
+        if found is not None and value is None:
+            return  # an override removed
+        if name in self._model_specs or found is not None:
+            spec = self._model_specs[found.shared if found else name][1]
             try:
                 spec.validate(value)
             except ValueError as error:
@@ -368,17 +406,41 @@ class ParameterTable:
         values = dict(state.values)
         values.update(changes)
         touched = {self._model_specs[n][0] for n in changes if n in self._model_specs}
+        for name in changes:
+            found = self.override(name)
+            if found is not None:
+                touched.add(found.model)
+                if changes[name] is None:
+                    values.pop(name, None)
         kept = {m: obj for m, obj in state.models.items() if m not in touched}
-        return self._state(values, kept, [m for m in MODEL_CLASSES if m in touched])
+        return self._state(values, kept, [m for m in MODEL_CLASSES if m in touched],
+                           state.wheel_models)
 
     def _state(self, values: Dict[str, Any], kept: Dict[str, TireModel],
-               rebuild: Sequence[str]) -> NodeState:
+               rebuild: Sequence[str],
+               kept_wheels: Optional[Mapping[str, Mapping[str, TireModel]]] = None
+               ) -> NodeState:
         for name, value in values.items():
             self.check_value(name, value)
         models = dict(kept)
+        per_wheel = {w: dict((kept_wheels or {}).get(w, {})) for w in self.wheels}
         for model in rebuild:
             models[model] = self.build_model(model, values)
-        return NodeState(values=values, models={m: models[m] for m in MODEL_CLASSES})
+            for wheel, built in wheel_models(values, model, self.wheels, models[model],
+                                             self._build_for(model)).items():
+                per_wheel[wheel][model] = built
+        return NodeState(values=values, models={m: models[m] for m in MODEL_CLASSES},
+                         wheel_models={w: {m: per_wheel[w][m] for m in MODEL_CLASSES}
+                                       for w in self.wheels})
+
+    def _build_for(self, model: str) -> Any:
+        """Return the builder of a wheel's ``model`` from its resolved values."""
+        def build(wheel: str, kwargs: Dict[str, Any]) -> TireModel:
+            try:
+                return self._checked_model(model, kwargs)
+            except ValueError as error:
+                raise ValueError(f'{wheel}.{error}') from None
+        return build
 
     def model_kwargs(self, model: str, values: Mapping[str, Any]) -> Dict[str, Any]:
         """Return the keyword arguments of model ``model`` from the ROS ``values``."""
@@ -387,8 +449,12 @@ class ParameterTable:
 
     def build_model(self, model: str, values: Mapping[str, Any]) -> TireModel:
         """Build model ``model`` from the ROS ``values``; ``ValueError`` names the model."""
+        return self._checked_model(model, self.model_kwargs(model, values))
+
+    @staticmethod
+    def _checked_model(model: str, kwargs: Mapping[str, Any]) -> TireModel:
         try:
-            built = MODEL_CLASSES[model](**self.model_kwargs(model, values))
+            built = MODEL_CLASSES[model](**kwargs)
         except ValueError as error:
             raise ValueError(f'{model}: {error}') from None
         except Exception as error:  # a library failure refuses the values, never escapes
