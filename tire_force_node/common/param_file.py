@@ -11,7 +11,9 @@ The format is the standard ROS 2 one::
           ...
 
 ROS flattens nested keys to dotted names (``<model>.<param>``), which is how the node
-declares each model parameter; dotted keys written directly are accepted as well. Numbers
+declares each model parameter; dotted keys written directly are accepted as well. A
+wheel's or axle's own values sit under its name (``rear_axle: {mf61: {LKY: 0.8}}``:
+``rear_axle.mf61.LKY``, :mod:`tire_force_node.common.wheel_parameters`). Numbers
 are always written as floats (``80000.0``), because ROS types a parameter by the YAML value
 and the node declares the model parameters as doubles. Only the parameters of the selected
 ``model`` are read; sections of other models and the node's own parameters are ignored.
@@ -54,32 +56,43 @@ _RosLoader.add_implicit_resolver(
 
 
 def params_document(model_name: str, params: Mapping[str, Any],
-                    node_name: str = DEFAULT_NODE_NAME) -> Dict[str, Any]:
+                    node_name: str = DEFAULT_NODE_NAME,
+                    overrides: Optional[Mapping[str, Mapping[str, Any]]] = None
+                    ) -> Dict[str, Any]:
     """
     Return the params-file structure for ``model_name`` with ``params`` (validated).
 
     ``params`` may be partial: the missing parameters take the model's defaults, so the
-    document always holds every parameter of the model. Raises ``ValueError`` naming the
-    unknown model or the parameter out of range.
+    document always holds every parameter of the model. ``overrides`` {scope: {parameter:
+    value}} adds a wheel's or axle's own values (``rear_axle: {mf61: {LKY: 0.8}}``, which
+    ROS reads as ``rear_axle.mf61.LKY``), each scope's set validated over ``params``.
+    Raises ``ValueError`` naming the unknown model or the parameter out of range.
     """
     model = model_class(model_name)(**dict(params))
-    values = {}
-    for spec in model.PARAMETERS:
-        value = model.parameters[spec.name]
-        values[spec.name] = value if spec.kind == 'string' else float(value)
-    return {node_name: {ROS_PARAMETERS: {MODEL_KEY: model_name, model_name: values}}}
+    document: Dict[str, Any] = {MODEL_KEY: model_name, model_name: _typed(model)}
+    for scope, own in (overrides or {}).items():
+        scoped = model.with_parameters(**dict(own))
+        document[scope] = {model_name: {name: _typed(scoped)[name] for name in own}}
+    return {node_name: {ROS_PARAMETERS: document}}
+
+
+def _typed(model: TireModel) -> Dict[str, Any]:
+    """Return the model's parameters as the file holds them: numbers as floats."""
+    return {spec.name: model.parameters[spec.name] if spec.kind == 'string'
+            else float(model.parameters[spec.name]) for spec in model.PARAMETERS}
 
 
 def write_params_file(path: PathLike, model_name: str, params: Mapping[str, Any],
-                      node_name: str = DEFAULT_NODE_NAME, comment: str = '') -> None:
+                      node_name: str = DEFAULT_NODE_NAME, comment: str = '',
+                      overrides: Optional[Mapping[str, Mapping[str, Any]]] = None) -> None:
     """
     Write a params file for ``model_name`` with ``params`` to ``path``, atomically.
 
     Everything is validated before anything is written, so a bad value leaves any previous
     file untouched. ``comment`` lines (e.g. where the values came from) are written as YAML
-    comments at the top.
+    comments at the top; ``overrides`` as for :func:`params_document`.
     """
-    document = params_document(model_name, params, node_name)
+    document = params_document(model_name, params, node_name, overrides)
     header = ''.join(f'# {line}'.rstrip() + '\n' for line in comment.splitlines())
     body = yaml.safe_dump(document, default_flow_style=False, sort_keys=False)
     write_text(path, header + body)
