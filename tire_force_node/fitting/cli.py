@@ -6,7 +6,8 @@ loads and slips (``--reference MODEL``), or the inputs in bags (``--bag``) with 
 measured forces (``W/measured_force``) or, ``--reference observed``, the forces observed
 from the car's motion by ``tire_force_estimate`` (axle lateral forces, wheel Fx; the car's
 ``--params-file`` gives its geometry). Weakly determined parameters of an observed-force
-fit are reported and kept at their start values.
+fit are reported and kept at their start values; ``--per-axle`` fits the front and the rear
+tyres' sets apart and writes them as the node's axle overrides.
 Prints the report (errors per load band before and after, fitted values with their
 uncertainty) and writes the fitted model as a ROS 2 params file (``--output``) that
 ``tire_force_node --ros-args --params-file FILE`` loads as it is. The outputs (YAML,
@@ -36,6 +37,8 @@ from tire_force_node.comparison.bag_comparison import MEASURED
 from tire_force_node.comparison.fleet import BagFailure
 from tire_force_node.estimation.params_file import config_from_params_file
 from tire_force_node.estimation.params_file import NODE_NAME as ESTIMATOR_NODE
+from tire_force_node.fitting.axle_models import (axle_bounds, axle_names, axle_overrides,
+                                                 AxleModels)
 from tire_force_node.fitting.bag_source import read_bags
 from tire_force_node.fitting.data import (FitData, FitDataError, read_csv, reference_model,
                                           reference_sweep, SWEEPS)
@@ -97,6 +100,13 @@ def build_parser() -> argparse.ArgumentParser:
                         help=f'{OBSERVED}: the estimator params file the bags were '
                         'estimated with (geometry, mass, yaw inertia, wheel inertias), '
                         f'its {ESTIMATOR_NODE} or /** section')
+    source.add_argument('--per-axle', action='store_true',
+                        help=f'{OBSERVED}: fit one parameter set per axle (front and rear '
+                        'tyres differ): the parameters front_axle.P and rear_axle.P, each '
+                        "moving its own axle's forces; --free, --fix and --bounds of P "
+                        'mean both axles. The YAML holds them as the axle overrides '
+                        'front_axle.MODEL.P and rear_axle.MODEL.P the node, compare and '
+                        'replay read')
     source.add_argument('--joint-states', default='/joint_states', metavar='TOPIC',
                         help=f'{OBSERVED}: the JointState topic of the steering angles '
                         '(default: %(default)s)')
@@ -238,6 +248,9 @@ def check_sources(args: argparse.Namespace) -> None:
                        '--weighting load is for per-wheel forces')
     if args.params_file and args.reference != OBSERVED:
         raise FitError(f'--params-file is for --reference {OBSERVED}')
+    if args.per_axle and args.reference != OBSERVED:
+        raise FitError(f'--per-axle fits the axle forces observed in bags: give --bag and '
+                       f'--reference {OBSERVED}')
 
 
 def with_settings(model: TireModel, items: Sequence[str], option: str) -> TireModel:
@@ -282,8 +295,13 @@ def run(args: argparse.Namespace, failures: Optional[List[BagFailure]] = None
     model = start_model(args)   # a bad --set fails before the bags are read
     data = load_data(args, failures)
     observed = isinstance(data, ObservedFitData)
-    free, notes = choose_free(model, data, args.free, args.fix)
-    bounds = resolve_bounds(model, free, parse_bounds(args.bounds))
+    free_names, fixed, given = args.free, args.fix, parse_bounds(args.bounds)
+    if args.per_axle:
+        model = AxleModels(model, model)
+        free_names = None if free_names is None else axle_names(free_names)
+        fixed, given = axle_names(fixed), axle_bounds(given)
+    free, notes = choose_free(model, data, free_names, fixed)
+    bounds = resolve_bounds(model, free, given)
     settings = FitSettings(loss=args.loss, f_scale=args.f_scale, weighting=args.weighting,
                            max_evaluations=args.max_evaluations)
     limit = args.max_relative_sigma
@@ -304,8 +322,14 @@ def run(args: argparse.Namespace, failures: Optional[List[BagFailure]] = None
                f'RMS residual {result.rms_start:.4g} -> {result.rms:.4g} '
                f'({settings.describe()}){weak}')
     # The params file first: it is renamed last, so it exists only when the others do.
+    if args.per_axle:  # the shared set at the start, each axle's fitted values its own
+        shared = result.start.front.parameters
+        overrides = axle_overrides(result.fitted, result.free)
+        comment += '\none parameter set per axle: front_axle.* and rear_axle.* overrides'
+    else:
+        shared, overrides = result.fitted.parameters, None
     outputs: List[Output] = [('params file', args.output, lambda path: write_params_file(
-        path, args.model, result.fitted.parameters, args.node_name, comment=comment))]
+        path, args.model, shared, args.node_name, comment=comment, overrides=overrides))]
     if args.report:
         outputs.append(('report', args.report, lambda path: write_text(path, report)))
     if args.plot:

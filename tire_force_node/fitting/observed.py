@@ -7,7 +7,9 @@ wheels mounted as right tyres) are mapped through the balance the observation us
 each wheel's steering angle, their lateral sum and yaw moment (sum x Fy - y Fx + Mz) give
 the single-track axle forces ``(b sum Fy + M) / L`` and ``(a sum Fy - M) / L``, compared
 with the observed ones; each wheel's observed Fx is compared with its Fx. A perfect
-model then leaves only the observation's noise.
+model then leaves only the observation's noise. One set per axle
+(:class:`~tire_force_node.fitting.axle_models.AxleModels`) gives the front wheels (the first
+two) the front set and the rear ones the rear set.
 
 :class:`ObservedFitData` has the interface :func:`tire_force_node.fitting.problem.fit`
 uses (``fx``, ``fy``, ``normal_load``, ``predict``, ``measured_count``): "fx" is every
@@ -17,9 +19,10 @@ wheel's Fx (N*4 values), "fy" the two axle forces (then NaN up to N*4).
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Optional, Tuple
+from typing import Optional, Tuple, Union
 
 import numpy as np
+from tire_force_node.fitting.axle_models import AxleModels
 from tire_force_node.fitting.data import FitDataError
 from tire_force_node.models import TireModel
 
@@ -81,18 +84,30 @@ class ObservedFitData:
         return int(np.count_nonzero(np.isfinite(self.fx))
                    + np.count_nonzero(np.isfinite(self.fy)))
 
-    def wheel_forces(self, model: TireModel) -> Tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """Return the model's (Fx, Fy, Mz) (N, 4), right wheels mounted as right tyres."""
+    def wheel_forces(self, model: Union[TireModel, AxleModels]
+                     ) -> Tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """
+        Return the model's (Fx, Fy, Mz) (N, 4), right wheels mounted as right tyres.
+
+        An :class:`AxleModels` gives the front wheels its front set, the rear its rear set.
+        """
         left = self.y > 0.0
         camber = np.zeros(self.slip_ratio.shape) if self.camber is None else self.camber
+        count = self.slip_ratio.shape[1]
+        per_wheel = model.wheel_models(count) if isinstance(model, AxleModels) \
+            else [model] * count
         parts = []
-        for side, wheels in (('left', left), ('right', ~left)):
-            mounted = model.with_parameters(tyre_side=side) \
-                if 'tyre_side' in model.parameters else model
-            parts.append((wheels, mounted.forces(
-                self.slip_ratio[:, wheels], self.slip_angle[:, wheels],
-                self.wheel_load[:, wheels], speed=self.wheel_speed[:, wheels],
-                camber=camber[:, wheels])))
+        for one in {id(m): m for m in per_wheel}.values():
+            for side, mask in (('left', left), ('right', ~left)):
+                wheels = mask & np.array([m is one for m in per_wheel])
+                if not wheels.any():
+                    continue
+                mounted = one.with_parameters(tyre_side=side) \
+                    if 'tyre_side' in one.parameters else one
+                parts.append((wheels, mounted.forces(
+                    self.slip_ratio[:, wheels], self.slip_angle[:, wheels],
+                    self.wheel_load[:, wheels], speed=self.wheel_speed[:, wheels],
+                    camber=camber[:, wheels])))
         out = [np.empty(self.slip_ratio.shape) for _ in range(3)]
         for wheels, result in parts:
             for whole, part in zip(out, result):

@@ -137,6 +137,9 @@ def parse_args(argv: Optional[Sequence[str]]) -> argparse.Namespace:
                         + ', '.join(f'{k} x{v:g}' for k, v in
                                     vehicle_sim.TRUE_TYRE_SCALING.items())
                         + ', a tyre no compared model is given)')
+    parser.add_argument('--rear-tir-file', metavar='FILE',
+                        help="vehicle: the rear tyres' .tir file when they differ from the "
+                        'front ones (default: the same as --tir-file)')
     parser.add_argument('--odometry', choices=vehicle_bag.ODOMETRY_KINDS, default=None,
                         help='vehicle: what /odom holds: full (the true lateral velocity, '
                         'default) or wheel (wheel odometry: twist.linear.y = 0)')
@@ -157,9 +160,9 @@ def run(args: argparse.Namespace) -> int:
     noise = args.noise or 0.0
     if noise > 0 and not args.measured:
         raise ToolError('--noise applies to the measured topic: give --measured MODEL')
-    if args.tir_file is not None:
-        raise ToolError("--tir-file is the vehicle scenario's tyre; for "
-                        f'{args.scenario} use --measured')
+    if args.tir_file is not None or args.rear_tir_file is not None:
+        raise ToolError("--tir-file and --rear-tir-file are the vehicle scenario's tyres; "
+                        f'for {args.scenario} use --measured')
     if args.odometry is not None or args.no_imu_orientation:
         raise ToolError('--odometry and --no-imu-orientation apply to --scenario vehicle '
                         'only (the other scenarios write no /odom or /imu)')
@@ -194,7 +197,7 @@ def run_vehicle(args: argparse.Namespace) -> int:
                         f'need at least {2 * every / VEHICLE_RATE:g} s')
     check_output_dir(args.out, args.overwrite, 'metadata.yaml', 'a bag')
     try:
-        car = vehicle_sim.Car(tir_file=args.tir_file)
+        car = vehicle_sim.Car(tir_file=args.tir_file, rear_tir_file=args.rear_tir_file)
         drive = vehicle_sim.simulate(car, vehicle_sim.Manoeuvre(car), samples,
                                      step=1.0 / VEHICLE_RATE / VEHICLE_SUBSTEPS,
                                      record_every=VEHICLE_SUBSTEPS)

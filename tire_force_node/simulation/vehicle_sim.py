@@ -6,12 +6,12 @@ below the static centre of gravity, body frame x forward, y left, z up), a body 
 rolls and pitches on springs and dampers with the CG moving with it and an IMU riding on it
 off the CG and turned (:mod:`tire_force_node.simulation.sprung_body`), four wheels spinning under
 drive, brake, tyre and rolling-resistance torques, the ``mf61`` tyre (by default a scaled
-copy of the shipped passenger-car file, :func:`true_tyre`), Ackermann steering of the front
-wheels. The normal loads are the static split plus the moments the suspension carries
-(front_roll_share of the roll moment on the front axle): in a steady state the quasi-static
-load transfer of the rolled and pitched body, in transients more or less as the body
-swings. They use the body of the previous step (1 ms earlier), which closes the loop
-load -> force -> acceleration -> load without iterating.
+copy of the shipped passenger-car file, :func:`true_tyre`; the rear axle's may be another),
+Ackermann steering of the front wheels. The normal loads are the static split plus the
+moments the suspension carries (front_roll_share of the roll moment on the front axle): in a
+steady state the quasi-static load transfer of the rolled and pitched body, in transients
+more or less as the body swings. They use the body of the previous step (1 ms earlier),
+which closes the loop load -> force -> acceleration -> load without iterating.
 
 Per wheel i at (x_i, y_i) steered by delta_i, the wheel-frame velocity is the body
 velocity at the wheel centre, v + r x p_i, rotated by -delta_i; the slips are
@@ -33,7 +33,8 @@ import math
 from pathlib import Path
 import re
 import tempfile
-from typing import Callable, Dict, Mapping, NamedTuple, Optional, Tuple
+from types import SimpleNamespace
+from typing import Any, Callable, Dict, Mapping, NamedTuple, Optional, Tuple
 
 import numpy as np
 from tire_force_node.models import make_model, TireModel
@@ -75,6 +76,8 @@ class Car:
     air_density: float = 1.2             # kg/m^3
     #: The tyre's .tir file (a shipped name or a path); None: the default true tyre.
     tir_file: Optional[str] = None
+    #: The rear tyres' .tir file when they differ from the front ones; None: the same.
+    rear_tir_file: Optional[str] = None
     suspension: Suspension = Suspension()
     imu: ImuMount = ImuMount()
 
@@ -221,10 +224,12 @@ def simulate(car: Car, driver: Driver, samples: int, step: float = 1e-3,
     ``initial_speed`` m/s with its wheels rolling freely and the static loads.
     """
     tyre = true_tyre(car.tir_file)
+    rear = tyre if car.rear_tir_file is None else true_tyre(car.rear_tir_file)
     # Each tyre mounted as on a car: the right ones mirror the left ones (mf61's tyre_side
-    # mirroring, done here on the inputs and outputs so one call serves all four wheels).
-    file_side = 1.0 if tyre.coefficients.tyre_side == 'LEFT' else -1.0
-    side = np.array([1.0, -1.0, 1.0, -1.0]) * file_side
+    # mirroring, done here on the inputs and outputs so one call serves an axle's wheels).
+    side = np.array([1.0, -1.0, 1.0, -1.0]) * np.array(
+        [1.0 if t.coefficients.tyre_side == 'LEFT' else -1.0
+         for t in (tyre, tyre, rear, rear)])
     wx, wy = car.positions
     radius, inertia = car.wheel_radius, car.wheel_inertia
     vx, vy, r = float(initial_speed), 0.0, 0.0
@@ -250,8 +255,8 @@ def simulate(car: Car, driver: Driver, samples: int, step: float = 1e-3,
         kappa = (omega * radius - speed) / floor
         alpha = np.arctan2(lateral, floor)
         load = car.body_loads(*sprung.moments(car.suspension))
-        out = tyre.outputs(np.concatenate([kappa, kappa + SLOPE_STEP]),
-                           np.tile(side * alpha, 2), np.tile(load, 2), np.tile(floor, 2))
+        out = _outputs(tyre, rear, np.concatenate([kappa, kappa + SLOPE_STEP]),
+                       np.tile(side * alpha, 2), np.tile(load, 2), np.tile(floor, 2))
         fx, fy, mz, my = out.fx[:4], side * out.fy[:4], side * out.mz[:4], out.my[:4]
         body_fx = cos * fx - sin * fy
         body_fy = sin * fx + cos * fy
@@ -292,6 +297,23 @@ def simulate(car: Car, driver: Driver, samples: int, step: float = 1e-3,
         angle = angle + step * omega
     time = np.arange(samples) * (step * record_every)
     return Drive(car, time, body, wheels)
+
+
+def _outputs(front: TireModel, rear: TireModel, kappa: np.ndarray, alpha: np.ndarray,
+             load: np.ndarray, speed: np.ndarray) -> Any:
+    """Return the tyres' outputs of two sets of the four wheels (front, front, rear, rear)."""
+    if rear is front:
+        return front.outputs(kappa, alpha, load, speed)
+    axle = np.tile([True, True, False, False], kappa.size // 4)
+    parts = [model.outputs(kappa[mask], alpha[mask], load[mask], speed[mask])
+             for model, mask in ((front, axle), (rear, ~axle))]
+
+    def joined(name: str) -> np.ndarray:
+        whole = np.empty(kappa.size)
+        for part, mask in zip(parts, (axle, ~axle)):
+            whole[mask] = getattr(part, name)
+        return whole
+    return SimpleNamespace(**{name: joined(name) for name in ('fx', 'fy', 'mz', 'my')})
 
 
 def _spin(omega: np.ndarray, fx: np.ndarray, fx_ahead: np.ndarray, my: np.ndarray,
