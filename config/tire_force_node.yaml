@@ -4,6 +4,8 @@
 # Start the node with it:
 #   tire_force_node --ros-args --params-file config/tire_force_node.yaml
 # Floating-point values need a decimal point (1.0, not 1): ROS parameters are typed.
+# A wheel W or an axle (front_axle, rear_axle: four wheels) may override any model parameter
+#   for itself: W.MODEL.PARAM, e.g. rear_left.mf61.tir_file (wheel beats axle beats shared).
 /**:
   ros__parameters:
     # Use /clock (simulation or bag time) instead of the system clock: diagnostics stamps and

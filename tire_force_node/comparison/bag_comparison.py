@@ -28,6 +28,7 @@ from tire_force_node.bag.decode import KINDS, read_topics, TOPIC_KINDS, TopicDat
 from tire_force_node.bag.errors import BagError
 from tire_force_node.bag.samples import match_stamps, pair_inputs, WheelSamples
 from tire_force_node.bag.store import BagReader, deserialize, reading
+from tire_force_node.common.wheel_parameters import wheel_models_from_values
 from tire_force_node.comparison import truth
 from tire_force_node.comparison.decimate import envelope, occupied_cells, SparseHistogram
 from tire_force_node.comparison.metrics import (component, COMPONENTS, error_stats, ErrorSums,
@@ -65,10 +66,23 @@ class ModelRecord:
     load_timeout: Optional[float] = None
     #: None in a record made before the node had the parameter.
     velocity_timeout: Optional[float] = None
+    #: The node's wheel and axle overrides of the model's parameters, and its wheels.
+    overrides: Mapping[str, Any] = field(default_factory=dict)
+    wheels: Tuple[str, ...] = ()
 
     def build(self) -> TireModel:
         """Return the model with the node's parameter values."""
         return make_model(self.model, **dict(self.parameters))
+
+    def build_for(self, wheel: str) -> TireModel:
+        """Return the model ``wheel`` was computed with: the node's overrides resolved."""
+        shared = self.build()
+        if not self.overrides:
+            return shared
+        values = {**{f'{self.model}.{k}': v for k, v in self.parameters.items()},
+                  **self.overrides}
+        return wheel_models_from_values(values, self.model, self.wheels, shared).get(
+            wheel, shared)
 
 
 @dataclass
@@ -100,7 +114,9 @@ def parse_model_records(path: Path, messages: Sequence[bytes]) -> List[ModelReco
             records.append(ModelRecord(int(item['from_stamp_ns']), str(item['model']),
                                        dict(item.get('parameters', {})),
                                        _setting(item, 'speed'), _setting(item, 'load_timeout'),
-                                       _setting(item, 'velocity_timeout')))
+                                       _setting(item, 'velocity_timeout'),
+                                       dict(item.get('overrides', {})),
+                                       tuple(item.get('wheels', ()))))
         except (ValueError, KeyError, TypeError) as error:
             raise BagError(path, f'bad model record {text[:80]!r}: {error}',
                            topics.MODEL_RECORD_TOPIC) from None
@@ -406,7 +422,7 @@ def recorded_check(bag: BagInputs) -> List[Dict[str, Any]]:
             for number, record in enumerate(bag.records):
                 mask = active == number
                 if mask.any():
-                    part = _node_outputs(record.build(), chosen.select(mask))
+                    part = _node_outputs(record.build_for(wheel), chosen.select(mask))
                     for name in FORCE_COLUMNS:
                         expected[name][mask] = part[name]
                     used.append(record.model)

@@ -29,6 +29,8 @@ HEADER = f"""\
 # Start the node with it:
 #   tire_force_node --ros-args --params-file config/tire_force_node.yaml
 # Floating-point values need a decimal point (1.0, not 1): ROS parameters are typed.
+# A wheel W or an axle (front_axle, rear_axle: four wheels) may override any model parameter
+#   for itself: W.MODEL.PARAM, e.g. rear_left.mf61.tir_file (wheel beats axle beats shared).
 """
 #: rclpy's own parameter, listed so the file holds every parameter a user sets.
 USE_SIM_TIME = ('use_sim_time', False, ParameterDescriptor(
@@ -117,6 +119,12 @@ def render_markdown(wheels: Sequence[str] = DEFAULT_WHEELS) -> str:
              "or `config/tire_force_node.yaml` is stale. Each row is also the parameter's",
              '`ParameterDescriptor` (`ros2 param describe`). Wheel parameters are shown for the',
              'default wheels.', '',
+             'Any model parameter `MODEL.PARAM` below may also be given for one wheel W',
+             '(`W.MODEL.PARAM`, e.g. `rear_left.mf61.tir_file`) or, with four wheels, for an',
+             'axle (`front_axle.MODEL.PARAM`, `rear_axle.MODEL.PARAM`): the wheel takes its',
+             "own value, else its axle's, else the shared one. Such an override exists only",
+             'where it is given (params file, `-p`, `ros2 param set`); `ros2 param delete`',
+             'removes it. See [the node page](node.md#per-wheel-and-per-axle-parameters).', '',
              *markdown_table(rows)]
     return '\n'.join(lines) + '\n'
 

@@ -24,6 +24,7 @@ from rclpy.parameter import Parameter, parameter_value_to_python
 from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy
 from tire_force_node.bag.errors import interrupts_held, ToolError
 from tire_force_node.common import share
+from tire_force_node.common.wheel_parameters import parse_override
 
 NODE_EXECUTABLE = 'tire_force_node'
 MESSAGE_CLASSES = {'slip': Vector3Stamped, 'load': WrenchStamped, 'velocity': TwistStamped}
@@ -189,6 +190,14 @@ class Player:
                  if n.startswith(model + '.')]
         values = self.get(names, timeout_s) if names else {}
         return {name[len(model) + 1:]: value for name, value in values.items()}
+
+    def model_overrides(self, model: str, wheels: Sequence[str], timeout_s: float
+                        ) -> Dict[str, Any]:
+        """Return the node's wheel and axle overrides of ``model``'s parameters, by name."""
+        request = ListParameters.Request(prefixes=[], depth=0)
+        names = [n for n in self.call(self.list_client, request, timeout_s).result.names
+                 if parse_override(n, wheels) is not None and n.split('.')[1] == model]
+        return self.get(names, timeout_s) if names else {}
 
     def set_model(self, model: str, timeout_s: float) -> None:
         """Set the node's ``model`` parameter; raise ``ToolError`` with its reason if refused."""

@@ -13,7 +13,8 @@ slip before bag time T (s from the first stamp) is answered.
 
 OUT gets the inputs sent, the node's ``W/force`` outputs (logged at the log time of the slip
 each answers), the bag's other topics (e.g. ``W/measured_force``) as they were, and
-``/tire_force_replay/active_model``: the node's model and its parameters
+``/tire_force_replay/active_model``: the node's model and its parameters (with its
+wheels' and axles' overrides of them)
 (JSON, read back through GetParameters) from each stamp on, which ``tire_force_compare``
 follows. The tool predicts with the node's own rules which slips get an answer (valid
 values, a fresh load) and prints the slips sent, answered, expected and lost. Its parts:
@@ -242,9 +243,10 @@ def _play(args: argparse.Namespace, player: Player, node: Optional[NodeProcess],
 
         def record(from_stamp: int, log_time: int) -> None:
             parameters = player.model_parameters(model, args.timeout)
+            overrides = player.model_overrides(model, wheels, args.timeout)
             writer.write(topics.MODEL_RECORD_TOPIC, log_time, record_message(
                 model, parameters, settings['speed'], settings['load_timeout'],
-                settings['velocity_timeout'], from_stamp))
+                settings['velocity_timeout'], from_stamp, overrides, wheels))
 
         replay = Replay(args, player, writer, stats)
         record(first, groups[0].inputs[0].log_time)

@@ -14,7 +14,7 @@ from collections import deque
 from dataclasses import dataclass, field
 import json
 import math
-from typing import Any, Deque, Dict, List, Sequence, Tuple
+from typing import Any, Deque, Dict, List, Optional, Sequence, Tuple
 
 from tire_force_node.bag import topics
 from tire_force_node.bag.errors import ToolError
@@ -200,10 +200,19 @@ def switches_within(switches: Sequence[Tuple[float, str]],
 
 
 def record_message(model: str, parameters: Dict[str, Any], speed: float,
-                   load_timeout: float, velocity_timeout: float, from_stamp: int) -> bytes:
-    """Return the CDR bytes of an active-model record (std_msgs/String of JSON)."""
-    text = json.dumps({'from_stamp_ns': int(from_stamp), 'model': model,
-                       'parameters': parameters, 'speed': speed,
-                       'load_timeout': load_timeout, 'velocity_timeout': velocity_timeout},
-                      sort_keys=True)
+                   load_timeout: float, velocity_timeout: float, from_stamp: int,
+                   overrides: Optional[Dict[str, Any]] = None,
+                   wheels: Sequence[str] = ()) -> bytes:
+    """
+    Return the CDR bytes of an active-model record (std_msgs/String of JSON).
+
+    ``overrides``: the node's wheel and axle overrides of the model's parameters, by ROS
+    name, recorded with the node's ``wheels`` (they say which wheels an axle's hold).
+    """
+    item = {'from_stamp_ns': int(from_stamp), 'model': model, 'parameters': parameters,
+            'speed': speed, 'load_timeout': load_timeout,
+            'velocity_timeout': velocity_timeout}
+    if overrides:
+        item.update(overrides=overrides, wheels=list(wheels))
+    text = json.dumps(item, sort_keys=True)
     return serialize(STRING_CLASS(data=text))
