@@ -6,7 +6,7 @@ import math
 from bag_test_utils import T0, wheel_messages, write_messages
 import numpy as np
 import pytest
-from tire_force_node.common.param_file import (ParamsFileError, overrides_from_params_file,
+from tire_force_node.common.param_file import (overrides_from_params_file, ParamsFileError,
                                                write_params_file)
 from tire_force_node.common.wheel_parameters import axles_of, parse_override, wheel_values
 from tire_force_node.comparison import compare
@@ -61,8 +61,7 @@ def test_resolution_wheel_beats_axle_beats_shared():
 
 def test_variant_wheels_each_get_their_set(tmp_path, capsys):
     params = tmp_path / 'axles.yaml'
-    write_params_file(params, 'dugoff', SHARED, overrides={
-        scope: values for scope, values in OVERRIDES.items()})
+    write_params_file(params, 'dugoff', SHARED, overrides=OVERRIDES)
     assert overrides_from_params_file(params) == {
         f'{scope}.dugoff.{k}': v for scope, values in OVERRIDES.items()
         for k, v in values.items()}

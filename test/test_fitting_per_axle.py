@@ -60,8 +60,7 @@ def test_axle_models_split_their_parameters():
         pair.with_parameters(**{'rear_axle.mu0': -1.0})
 
 
-def test_per_axle_fit_recovers_front_and_rear_and_the_node_takes_it(estimated, tmp_path,
-                                                                     capsys):
+def test_per_axle_fit_recovers_front_and_rear_and_the_node_takes_it(estimated, tmp_path):
     out, report = tmp_path / 'axles.yaml', tmp_path / 'axles.md'
     assert cli.main(['--model', 'mf61', '--bag', str(estimated), '--reference', 'observed',
                      '--params-file', str(PARAMS), '--per-axle', '--free', 'LKY', '-o',

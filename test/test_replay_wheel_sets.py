@@ -3,9 +3,9 @@
 import json
 
 from bag_test_utils import make_drive_bag, run_tool
-from test_bag_replay import outputs_and_records
 import numpy as np
 import pytest
+from test_bag_replay import outputs_and_records
 from tire_force_node.bag import topics
 from tire_force_node.common.param_file import write_params_file
 from tire_force_node.models import make_model

@@ -113,4 +113,3 @@ def wheel_models_from_values(values: Mapping[str, Any], model: str,
             raise ValueError(f'{wheel}.{model}: {error}') from None
     return {w: m for w, m in wheel_models(values, model, wheels, shared, build).items()
             if m is not shared}
-
