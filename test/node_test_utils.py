@@ -262,12 +262,17 @@ def restore_defaults(node, probe):
 
 
 @contextlib.contextmanager
-def node_and_probe(namespace='', **probe_options):
-    """Yield (a TireForceNode in ``namespace``, a connected Probe) in a context of their own."""
+def node_and_probe(namespace='', parameter_overrides=(), **probe_options):
+    """
+    Yield (a TireForceNode in ``namespace``, a connected Probe) in a context of their own.
+
+    ``parameter_overrides``: the node's start values (rclpy ``Parameter`` objects).
+    """
     from tire_force_node.node import TireForceNode  # the node only for the tests using it
     with ros_context() as context:
         executor = SingleThreadedExecutor(context=context)
-        node = TireForceNode(context=context, namespace=namespace)
+        node = TireForceNode(context=context, namespace=namespace,
+                             parameter_overrides=list(parameter_overrides))
         executor.add_node(node)
         probe = Probe(executor, context=context, namespace=namespace,
                       target=f'{namespace}/tire_force_node', **probe_options)

@@ -8,12 +8,11 @@ refused and removed at runtime go through the standard parameter services.
 
 import itertools
 
-from node_test_utils import (assert_output, expected_forces, NS, Probe, ros_context,
-                             spin_until, WHEELS)
+from node_test_utils import (assert_output, expected_forces, node_and_probe, NS,
+                             ros_context, WHEELS)
 import pytest
 from rcl_interfaces.msg import Parameter as ParameterMsg, ParameterValue
 from rcl_interfaces.srv import SetParameters
-from rclpy.executors import SingleThreadedExecutor
 from rclpy.parameter import Parameter
 from tire_force_node.models import make_model
 
@@ -42,21 +41,9 @@ def wheel_set(wheel):
 
 @pytest.fixture(scope='module')
 def started():
-    from tire_force_node.node import TireForceNode
-    with ros_context() as context:
-        executor = SingleThreadedExecutor(context=context)
-        node = TireForceNode(context=context, parameter_overrides=[
-            Parameter(name, value=value) for name, value in START.items()])
-        executor.add_node(node)
-        probe = Probe(executor, context=context)
-        try:
-            probe.wait_connected()
-            yield node, probe
-        finally:
-            probe.destroy()
-            executor.remove_node(node)
-            node.destroy_node()
-            executor.shutdown()
+    with node_and_probe(parameter_overrides=[Parameter(name, value=value)
+                                             for name, value in START.items()]) as pair:
+        yield pair
 
 
 def answer(probe, wheel, kappa=SAMPLE[0], alpha=SAMPLE[1], fz=SAMPLE[2]):
@@ -120,6 +107,12 @@ def test_an_override_set_refused_and_removed_at_runtime(started):
     result = probe.set_atomically(front_right__mf61__LKX=1.2, mf61__friction_scale=-2.0)
     assert not result.successful and 'mf61.friction_scale' in result.reason
     assert not node.has_parameter('front_right.mf61.LKX')
+    # A bad new override beside a good shared value: the good one is not set either.
+    before = probe.get('mf61.LMUY')
+    result = probe.set_atomically(front_right__mf61__tir_file='no_such_tyre.tir',
+                                  mf61__LMUY=0.95)
+    assert not result.successful and 'no_such_tyre.tir' in result.reason
+    assert probe.get('mf61.LMUY') == before and before != [0.95]
     check_wheels(probe, sets)
     # Atomic and good: the new override and a shared change come in one state.
     result = probe.set_atomically(front_right__mf61__LKX=1.2, mf61__LMUY=0.9)
@@ -137,7 +130,6 @@ def test_an_override_set_refused_and_removed_at_runtime(started):
     assert not result.successful
     (result,) = probe.set_parameters(rear_left__mf61__LKXX=1.0)
     assert not result.successful
-    assert spin_until(probe.executor, lambda: True)
 
 
 def test_a_bad_start_override_refuses_to_start():
