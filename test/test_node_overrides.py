@@ -138,3 +138,14 @@ def test_a_bad_start_override_refuses_to_start():
         with pytest.raises(Exception, match='rear_axle.dugoff.mu0'):
             TireForceNode(context=context, parameter_overrides=[
                 Parameter('rear_axle.dugoff.mu0', value=0.0)])
+
+
+def test_the_estimator_ignores_the_force_nodes_overrides_in_a_pair_file():
+    # ros2 param load of the pair's file into the estimator sends it the force node's
+    # overrides too: they are the partner's names, answered "ignored", never "not declared".
+    from tire_force_node.node.pair_parameter_service import _ForceNodeNames
+    from tire_force_node.node.parameters import ParameterTable
+    names = _ForceNodeNames(ParameterTable(WHEELS))
+    assert 'rear_axle.mf61.LKY' in names and 'front_left.dugoff.mu0' in names
+    assert 'dugoff.mu0' in names and 'rear_axle.mf61.LKXX' not in names
+    assert 'vehicle.mass' not in names and 'rear_axle.mf61.LKY' not in list(names)

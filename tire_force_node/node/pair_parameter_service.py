@@ -16,7 +16,7 @@ first given) is set through :mod:`tire_force_node.node.runtime_overrides`.
 
 from __future__ import annotations
 
-from typing import Any, Callable, Collection, List, Optional, Sequence
+from typing import Any, Callable, Collection, Iterator, List, Optional, Sequence
 
 from rcl_interfaces.msg import SetParametersResult
 from rclpy.exceptions import ParameterNotDeclaredException
@@ -48,11 +48,11 @@ class PairParameterService(ParameterService):
         Create the six standard parameter services of ``node``.
 
         :param partner: the partner node's name (in the same namespace).
-        :param partner_names: the parameters the partner declares.
+        :param partner_names: the parameters the partner declares (tested with ``in``).
         :param set_new: sets a list holding a parameter to declare first (else None).
         """
         self._partner = f'{node.get_namespace().rstrip("/")}/{partner}'
-        self._partner_names = frozenset(partner_names)
+        self._partner_names = partner_names
         self._set_new = set_new or (lambda parameters: None)
         super().__init__(node)
 
@@ -105,10 +105,26 @@ class PairParameterService(ParameterService):
         return response
 
 
+class _ForceNodeNames(Collection[str]):
+    """The force node's parameter names: its declarations and any wheel or axle override."""
+
+    def __init__(self, table: ParameterTable) -> None:
+        self._table = table
+        self._names = [name for name, _, _ in table.declarations()]
+
+    def __contains__(self, name: object) -> bool:
+        return isinstance(name, str) and self._table.manages(name)
+
+    def __iter__(self) -> Iterator[str]:
+        return iter(self._names)
+
+    def __len__(self) -> int:
+        return len(self._names)
+
+
 def estimator_services(node: Node, wheels: Sequence[str]) -> PairParameterService:
     """Return the parameter services of an estimator with ``wheels``."""
-    names = [name for name, _, _ in ParameterTable(wheels).declarations()]
-    return PairParameterService(node, FORCE_NODE, names)
+    return PairParameterService(node, FORCE_NODE, _ForceNodeNames(ParameterTable(wheels)))
 
 
 def force_node_services(node: Node, wheels: Sequence[str],
