@@ -179,9 +179,11 @@ def test_bad_vehicle_options(tmp_path, capsys, args, needle):
     assert not (tmp_path / 'out').exists()
 
 
-def test_tir_file_is_only_for_the_vehicle(tmp_path, capsys):
-    assert make_bag.main([str(tmp_path / 'out'), '--tir-file', 'car_205_60R15.tir']) == 1
-    assert "--tir-file is the vehicle scenario's tyre" in capsys.readouterr().err
+@pytest.mark.parametrize('option', ['--tir-file', '--rear-tir-file'])
+def test_tir_file_is_only_for_the_vehicle(tmp_path, capsys, option):
+    assert make_bag.main([str(tmp_path / 'out'), option, 'car_205_60R15.tir']) == 1
+    assert "--tir-file and --rear-tir-file are the vehicle scenario's tyres" in \
+        capsys.readouterr().err
 
 
 def test_wheel_odometry_has_no_lateral_velocity_and_the_imu_may_have_no_orientation(tmp_path):
