@@ -292,3 +292,27 @@ def test_the_demo_config_is_the_simulated_car():
         per_axle = -2 * (out.fy[1] - out.fy[0]) / 1e-4
         stiffness = DEMO_CAR[f'vehicle.{axle}_cornering_stiffness']
         assert stiffness == pytest.approx(per_axle, rel=2e-3)
+
+
+def test_the_rear_axle_may_run_another_tyre(tmp_path):
+    # Each axle's forces are its own tyre's at the wheels' slips and loads, exactly; the
+    # rear's differ from what the front tyre would give there.
+    from tire_force_node.models.tir_model import resolve_tir_path
+    text = resolve_tir_path(BASE_TIR_FILE).read_text()
+    files = {}
+    for name, scale in (('front', 0.8), ('rear', 1.15)):
+        files[name] = tmp_path / f'{name}.tir'
+        files[name].write_text(scaled_tir_text(text, {'LKY': scale}))
+    car = Car(tir_file=str(files['front']), rear_tir_file=str(files['rear']))
+    drive = simulate(car, Manoeuvre(car), 400, record_every=EVERY)
+    w = drive.wheels
+    speed = np.maximum(np.abs(w['speed']), SLIP_SPEED_FLOOR)
+    for i, tyre in ((0, 'front'), (2, 'rear'), (3, 'rear')):
+        side = -1.0 if i % 2 else 1.0  # right wheels mount the tyre mirrored
+        model = make_model('mf61', tir_file=str(files[tyre]))
+        fy = side * model.forces(w['kappa'][:, i], side * w['alpha'][:, i], w['load'][:, i],
+                                 speed[:, i]).fy
+        assert np.array_equal(fy, w['fy'][:, i]), tyre
+    front = make_model('mf61', tir_file=str(files['front']))
+    other = front.forces(w['kappa'][:, 2], w['alpha'][:, 2], w['load'][:, 2], speed[:, 2]).fy
+    assert np.max(np.abs(other - w['fy'][:, 2])) > 20.0  # 39 N before the turn begins
