@@ -30,7 +30,9 @@ from tire_force_node.bag.errors import (BagError, fail, interrupted, sigterm_as_
 from tire_force_node.bag.options import (add_window_options, finite, fleet_options, namespace,
                                          ToolParser, wheel_list, window_of)
 from tire_force_node.bag.store import atomic_directory, BagReader, check_output_dir
-from tire_force_node.common.param_file import model_from_params_file, ParamsFileError
+from tire_force_node.common.param_file import (model_from_params_file,
+                                               overrides_from_params_file, ParamsFileError)
+from tire_force_node.common.wheel_parameters import wheel_models_from_values
 from tire_force_node.comparison import bag_comparison as comparing
 from tire_force_node.comparison import observed_compare as observing
 from tire_force_node.comparison.fleet import BagFailure, Part, ResultCache, run_each
@@ -102,8 +104,13 @@ def parse_args(argv: Optional[Sequence[str]]) -> argparse.Namespace:
     return parser.parse_args(argv)
 
 
-def _variants(specs: Sequence[str]) -> Dict[str, TireModel]:
-    variants = {}
+#: A variant's wheel and axle overrides: ((``SCOPE.MODEL.PARAM``, value), ...).
+Overrides = Tuple[Tuple[str, Any], ...]
+
+
+def _variants(specs: Sequence[str]) -> Tuple[Dict[str, TireModel], Dict[str, Overrides]]:
+    """Return each variant's shared model and its wheel and axle overrides, by label."""
+    variants, overrides = {}, {}
     for spec in specs:
         label, sep, path = spec.partition('=')
         label = label.strip()
@@ -114,11 +121,15 @@ def _variants(specs: Sequence[str]) -> Dict[str, TireModel]:
             raise ToolError(f'--variant {spec!r}: label {label!r} is taken; choose another')
         _, model = model_from_params_file(path)
         variants[label] = model
-    return variants
+        found = overrides_from_params_file(path)
+        if found:
+            overrides[label] = tuple(sorted(found.items()))
+    return variants, overrides
 
 
-def choose_models(args: argparse.Namespace) -> Tuple[Dict[str, TireModel], Optional[TireModel]]:
-    """Return ({label: model} to compare, the reference model or None)."""
+def choose_models(args: argparse.Namespace
+                  ) -> Tuple[Dict[str, TireModel], Optional[TireModel], Dict[str, Overrides]]:
+    """Return ({label: model} to compare, the reference model or None, the overrides)."""
     names = [n.strip() for n in args.models.split(',') if n.strip()]
     unknown = [n for n in names if n not in MODEL_NAMES]
     # --models '' with --with-measured: the measured forces alone against the observed ones.
@@ -126,10 +137,11 @@ def choose_models(args: argparse.Namespace) -> Tuple[Dict[str, TireModel], Optio
         raise ToolError(f'--models: unknown {", ".join(unknown) or "(none given)"}; valid: '
                         f'{", ".join(MODEL_NAMES)}')
     candidates: Dict[str, TireModel] = {name: make_model(name) for name in names}
-    candidates.update(_variants(args.variant))
+    variants, overrides = _variants(args.variant)
+    candidates.update(variants)
     reference = args.reference
     if reference in (comparing.MEASURED, comparing.RECORDED, observing.OBSERVED):
-        return candidates, None
+        return candidates, None, overrides
     if reference in candidates:
         reference_model = candidates.pop(reference)
     elif reference in MODEL_NAMES:
@@ -141,7 +153,7 @@ def choose_models(args: argparse.Namespace) -> Tuple[Dict[str, TireModel], Optio
                         f'{", ".join(MODEL_NAMES)}')
     if not candidates:
         raise ToolError('nothing to compare: every model is the reference')
-    return candidates, reference_model
+    return candidates, reference_model, overrides
 
 
 @dataclass(frozen=True)
@@ -162,6 +174,8 @@ class CompareTask:
     threads: int = 1
     #: Draw a whole bag's time series in its work (else with the report's other figures).
     draw: bool = True
+    #: Per label (or the reference's name) its variant's wheel and axle overrides.
+    overrides: Tuple[Tuple[str, Overrides], ...] = ()
 
     def __call__(self, path: str, wheels: Optional[Tuple[str, ...]] = None) -> BagResult:
         """Read the bag ``path`` (only ``wheels``: a part of it) and return its tables."""
@@ -172,14 +186,22 @@ class CompareTask:
                                  self.window, require_samples=whole)
         models = {label: built(spec) for label, spec in self.models}
         reference = built(self.reference_model) if self.reference_model else None
+        shared = {**models, self.reference: reference}
+        # Resolved as the node resolves them, over the bag's wheels (a whole bag's:
+        # plan_parts keeps a bag with overrides whole).
+        wheel_models = {label: wheel_models_from_values(
+            {**{f'{shared[label].NAME}.{k}': v for k, v in shared[label].parameters.items()},
+             **dict(found)}, shared[label].NAME, bag.wheels, shared[label])
+            for label, found in self.overrides if shared.get(label) is not None}
         return comparing.summarize(bag, models, self.reference, reference,
                                    draw=whole and self.draw,
-                                   threads=self.threads)
+                                   threads=self.threads, wheel_models=wheel_models)
 
 
-def plan_parts(paths: Sequence[str], args: argparse.Namespace) -> List[List[Part]]:
+def plan_parts(paths: Sequence[str], args: argparse.Namespace,
+               keep_whole: bool = False) -> List[List[Part]]:
     """
-    Return the work per bag: one part, or parts of its wheels.
+    Return the work per bag: one part, or parts of its wheels (``keep_whole``: one part).
 
     Split when there are fewer bags than --workers (unless ``--whole-bags``), so one long
     bag (``SPLIT_MESSAGES`` or more) still reads and evaluates on every core of this
@@ -189,7 +211,7 @@ def plan_parts(paths: Sequence[str], args: argparse.Namespace) -> List[List[Part
     per_bag = args.workers // len(paths)
     # A window is cut from the bag's first sample: the whole bag's, never a part's.
     if args.scheduler is not None or per_bag < 2 or args.whole_bags or \
-            window_of(args) is not None:
+            window_of(args) is not None or keep_whole:
         return [[(path, None)] for path in paths]
     plan: List[List[Part]] = []
     for path in paths:
@@ -260,7 +282,8 @@ def _split(outcomes: Sequence[Any]) -> Tuple[List[Any], List[Tuple[str, str]]]:
     return results, failed
 
 
-def run_observed(args: argparse.Namespace, models: Dict[str, TireModel]
+def run_observed(args: argparse.Namespace, models: Dict[str, TireModel],
+                 overrides: Dict[str, Overrides]
                  ) -> Tuple[observing.ObservedSummary, List[Path]]:
     """Run the comparison against the observed forces; return it and the files written."""
     window = window_of(args)
@@ -276,7 +299,7 @@ def run_observed(args: argparse.Namespace, models: Dict[str, TireModel]
                         0.5 * config['vehicle.air_density'] * config['vehicle.drag_area'])
     task = observing.ObservedCompareTask(
         reader, tuple((label, model_spec(m)) for label, m in models.items()), car,
-        args.with_measured)
+        args.with_measured, overrides=tuple(sorted(overrides.items())))
     cache = ResultCache(args.out.with_name(args.out.name + '.partial'), task)
     if args.fresh:
         cache.remove()
@@ -305,9 +328,9 @@ def run_observed(args: argparse.Namespace, models: Dict[str, TireModel]
 def run(args: argparse.Namespace) -> Tuple[Any, List[Path]]:
     """Run the comparison described by ``args``; return it and the files written."""
     check_options(args)
-    models, reference_model = choose_models(args)
+    models, reference_model, overrides = choose_models(args)
     if args.reference == observing.OBSERVED:
-        return run_observed(args, models)
+        return run_observed(args, models, overrides)
     window = window_of(args)
     out = args.out
     _prepare_out(out)
@@ -316,14 +339,15 @@ def run(args: argparse.Namespace) -> Tuple[Any, List[Path]]:
                        model_spec(reference_model) if reference_model else None,
                        args.namespace,
                        tuple(args.wheels) if args.wheels else None, args.speed,
-                       args.load_timeout, args.velocity_timeout, not args.no_fast, window)
+                       args.load_timeout, args.velocity_timeout, not args.no_fast, window,
+                       overrides=tuple(sorted(overrides.items())))
     # Keyed before the threads and drawing are set: they change no table, so a run with
     # other --workers reuses it.
     cache = ResultCache(out.with_name(out.name + '.partial'), task)
     if args.fresh:
         cache.remove()
     paths = [str(path) for path in args.bags]
-    plan = plan_parts(paths, args)
+    plan = plan_parts(paths, args, keep_whole=bool(overrides))  # an axle needs its wheels
     count = sum(len(parts) for parts in plan)
     if args.scheduler is None and (args.workers == 1 or count == 1):
         # The work runs in this process: its figure is drawn beside the report's others.

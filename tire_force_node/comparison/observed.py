@@ -17,7 +17,7 @@ observed`` (its residuals) and ``tire_force_compare --reference observed`` (its 
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Optional, Tuple
+from typing import Optional, Sequence, Tuple, Union
 
 import numpy as np
 from tire_force_node.models import TireModel
@@ -61,18 +61,29 @@ class ObservedInstants:
     #: wheel Fx is observed: :func:`tire_force_node.fitting.observed.without_unobserved_fx`).
     balance_fx: bool = True
 
-    def wheel_forces(self, model: TireModel) -> Tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """Return the model's (Fx, Fy, Mz) (N, 4), right wheels mounted as right tyres."""
+    def wheel_forces(self, model: Union[TireModel, Sequence[TireModel]]
+                     ) -> Tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """
+        Return the model's (Fx, Fy, Mz) (N, 4), right wheels mounted as right tyres.
+
+        ``model``: one for every wheel, or one per wheel (its own or its axle's set).
+        """
+        count = self.slip_ratio.shape[1]
+        per_wheel = [model] * count if isinstance(model, TireModel) else list(model)
         left = self.y > 0.0
         camber = np.zeros(self.slip_ratio.shape) if self.camber is None else self.camber
         parts = []
-        for side, wheels in (('left', left), ('right', ~left)):
-            mounted = model.with_parameters(tyre_side=side) \
-                if 'tyre_side' in model.parameters else model
-            parts.append((wheels, mounted.forces(
-                self.slip_ratio[:, wheels], self.slip_angle[:, wheels],
-                self.wheel_load[:, wheels], speed=self.wheel_speed[:, wheels],
-                camber=camber[:, wheels])))
+        for one in {id(m): m for m in per_wheel}.values():
+            for side, mask in (('left', left), ('right', ~left)):
+                wheels = mask & np.array([m is one for m in per_wheel])
+                if not wheels.any():
+                    continue
+                mounted = one.with_parameters(tyre_side=side) \
+                    if 'tyre_side' in one.parameters else one
+                parts.append((wheels, mounted.forces(
+                    self.slip_ratio[:, wheels], self.slip_angle[:, wheels],
+                    self.wheel_load[:, wheels], speed=self.wheel_speed[:, wheels],
+                    camber=camber[:, wheels])))
         out = [np.empty(self.slip_ratio.shape) for _ in range(3)]
         for wheels, result in parts:
             for whole, part in zip(out, result):

@@ -27,13 +27,14 @@ from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
 import math
 from pathlib import Path
-from typing import Dict, List, Mapping, Optional, Sequence, Tuple
+from typing import Any, Dict, List, Mapping, Optional, Sequence, Tuple, Union
 
 import numpy as np
 from tire_force_node.bag import topics
 from tire_force_node.bag.decode import KINDS, read_topics
 from tire_force_node.bag.errors import BagError, ToolError
 from tire_force_node.bag.store import BagReader
+from tire_force_node.common.wheel_parameters import wheel_models_from_values
 from tire_force_node.comparison.decimate import occupied_cells
 from tire_force_node.comparison.metrics import error_stats, ErrorSums, merge
 from tire_force_node.comparison.model_spec import built, ModelSpec
@@ -41,6 +42,7 @@ from tire_force_node.comparison.observed import (excitation_problem, lateral_sum
                                                  ObservedInstants)
 from tire_force_node.comparison.observed_bag import instants_of, ObservedBagTask, value_at
 from tire_force_node.comparison.summary import FORCE_CELL, SLIP_CELLS
+from tire_force_node.models import TireModel
 
 OBSERVED = 'observed'
 #: The label of the bags' own W/measured_force set against the observed forces.
@@ -173,6 +175,20 @@ class ObservedCompareTask:
     measured: bool = False
     #: Threads evaluating the models (the cores a bag has to itself; no result changes).
     threads: int = 1
+    #: Per label its variant's wheel and axle overrides ((SCOPE.MODEL.PARAM, value), ...).
+    overrides: Tuple[Tuple[str, Tuple[Tuple[str, Any], ...]], ...] = ()
+
+    def _wheel_models(self, label: str, spec: ModelSpec) -> Union[TireModel, List[TireModel]]:
+        """Return the label's model, or its model per wheel where it has overrides."""
+        shared = built(spec)
+        found = dict(self.overrides).get(label)
+        if not found:
+            return shared
+        wheels = self.reader.config.wheels
+        own = wheel_models_from_values(
+            {**{f'{shared.NAME}.{k}': v for k, v in shared.parameters.items()}, **dict(found)},
+            shared.NAME, wheels, shared)
+        return [own.get(wheel, shared) for wheel in wheels]
 
     def __call__(self, path: str, _: object = None) -> ObservedBagResult:
         """Read the bag ``path`` and return its tables; raise ``BagError`` if unusable."""
@@ -183,7 +199,7 @@ class ObservedCompareTask:
         data = instants_of([columns], self.reader.config, path)
         with ThreadPoolExecutor(max(self.threads, 1)) as pool:  # numpy leaves the GIL
             candidates = dict(zip([label for label, _ in self.models], pool.map(
-                lambda spec: data.wheel_forces(built(spec)), [s for _, s in self.models])))
+                lambda item: data.wheel_forces(self._wheel_models(*item)), self.models)))
         if self.measured:
             candidates[MEASURED_LABEL] = self._measured(path, columns.stamp)
         notes = [f'{path}: {columns.dropped} instant(s) without a sample of every wheel or '

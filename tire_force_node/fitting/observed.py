@@ -5,7 +5,8 @@ The instants and the balance that maps a model's per-wheel forces to the observe
 forces are the comparison's (:mod:`tire_force_node.comparison.observed`): the residuals are
 the single-track axle forces of the model's wheel forces minus the observed ones, and each
 observed wheel Fx minus the model's. A perfect model then leaves only the observation's
-noise.
+noise. One set per axle (:class:`~tire_force_node.fitting.axle_models.AxleModels`) gives
+the front wheels (the first two) the front set and the rear ones the rear set.
 
 :class:`ObservedFitData` has the interface :func:`tire_force_node.fitting.problem.fit`
 uses (``fx``, ``fy``, ``normal_load``, ``predict``, ``measured_count``): "fx" is every
@@ -15,11 +16,12 @@ wheel's Fx (N*4 values), "fy" the two axle forces (then NaN up to N*4).
 from __future__ import annotations
 
 from dataclasses import dataclass, replace
-from typing import Tuple
+from typing import Tuple, Union
 
 import numpy as np
 from tire_force_node.comparison.observed import (excitation_problem, lateral_sum_squares,
                                                  ObservedInstants)
+from tire_force_node.fitting.axle_models import AxleModels
 from tire_force_node.fitting.data import FitDataError
 from tire_force_node.models import TireModel
 
@@ -31,6 +33,13 @@ DEFAULT_MIN_SPEED = 8.0
 @dataclass(frozen=True)
 class ObservedFitData(ObservedInstants):
     """The observed instants as fit data (see module)."""
+
+    def wheel_forces(self, model: Union[TireModel, AxleModels]
+                     ) -> Tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Return the model's (Fx, Fy, Mz) (N, 4); an :class:`AxleModels` per axle."""
+        if isinstance(model, AxleModels):
+            return super().wheel_forces(model.wheel_models(self.slip_ratio.shape[1]))
+        return super().wheel_forces(model)
 
     def __len__(self) -> int:
         """Return the number of residual slots (four per instant)."""
