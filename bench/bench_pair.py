@@ -147,9 +147,11 @@ def start_targets(log_dir: Path, targets: Sequence[str], estimator_params: Seque
         else:
             program = [str(executable(name))]
         command = program + ['--ros-args', '-r', f'__ns:={namespace}', '--log-level', 'error']
-        if name == 'tire_force_node':
+        # The force node's output_depth 1000 (alone, in the pair or in the pipeline): the
+        # benchmark's own listener must not lose answers to a writer's short history.
+        if name != 'tire_slip_estimator':
             command += ['-p', 'output_depth:=1000']
-        else:  # the estimator's parameters, alone or in the pipeline
+        if name != 'tire_force_node':  # the estimator's parameters, alone or in the pipeline
             command += extra
         with open(log_dir / f'{namespace.strip("/").replace("/", "_")}_{name}.log', 'w') as log:
             return subprocess.Popen(command, stdout=log, stderr=subprocess.STDOUT)

@@ -276,6 +276,10 @@ tire_slip_estimator:
     #   stamp (steady clock); then it is decided with the samples there are (the latest held, or
     #   stale); unit: s; allowed: [0, 1]
     max_wait: 0.05
+    # Publish the forces observed from the car's motion live (vehicle/, front_axle/, rear_axle/,
+    #   W/observed_force); false saves their cost per cycle (see docs/benchmarks.md); allowed: true
+    #   or false
+    publish_observed_forces: true
     # Publish visualization_msgs/MarkerArray arrows of each wheel's Fx, Fy (from the force node's
     #   W/force) at its contact point on markers (read-only); allowed: true or false
     publish_markers: false

@@ -167,3 +167,27 @@ def test_a_missing_yaw_inertia_stops_the_axle_forces_and_is_said_once(system, tm
     finally:
         node.set_parameters([Parameter('vehicle.yaw_inertia', value=2700.0)])
     assert 'yaw_inertia' not in node.counters.unobserved
+
+
+def test_observed_forces_switched_off_are_not_published_and_the_rest_is(system):
+    node, feeder, probe = system
+    try:
+        assert node.set_parameters([Parameter('publish_observed_forces', value=False)])[0] \
+            .successful
+        assert node.counters.unobserved == 'none published (publish_observed_forces is false)'
+        cycles = node.counters.cycles
+        assert node.set_parameters([Parameter('max_wait', value=1.0)])[0].successful
+        probe.clear()
+        messages = observed_drive(next(_STARTS), duration=0.4)
+        feeder.send(node, messages)
+        stamps = sum(topic == '/joint_states' for topic, *_ in messages)
+        # The estimate goes on (only the last stamp may still wait for odometry after it).
+        assert spin_until(feeder.executor, lambda: node.counters.cycles >= cycles + stamps - 1,
+                          20.0)
+        spin_for(feeder.executor, 0.2)
+        for topic in ('/front_axle/observed_force', '/rear_axle/observed_force'):
+            assert not probe.forces[topic], topic
+        assert not live(probe, 'vehicle') and not live(probe, 'rear_left')
+    finally:
+        node.set_parameters([Parameter('publish_observed_forces', value=True)])
+    assert node.counters.unobserved != 'none published (publish_observed_forces is false)'

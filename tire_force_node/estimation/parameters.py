@@ -281,6 +281,9 @@ NODE_ONLY_SPECS: Tuple[Spec, ...] = (
     Spec('max_wait', 'float', 0.05, 's', 'Longest wait of a joint_states message for an IMU '
          'and an odometry sample at or after its stamp (steady clock); then it is decided '
          'with the samples there are (the latest held, or stale)', minimum=0.0, maximum=1.0),
+    Spec('publish_observed_forces', 'bool', True, '', 'Publish the forces observed from the '
+         "car's motion live (vehicle/, front_axle/, rear_axle/, W/observed_force); false "
+         'saves their cost per cycle (see docs/benchmarks.md)'),
     Spec('publish_markers', 'bool', False, '', 'Publish visualization_msgs/MarkerArray arrows '
          "of each wheel's Fx, Fy (from the force node's W/force) at its contact point on markers "
          '(read-only)', read_only=True),

@@ -33,10 +33,14 @@ class ObservedPublisher:
         """Publish through ``node`` with ``qos``; not configured."""
         self._node, self._qos = node, qos
         self._publishers: Dict[str, Any] = {}
+        #: None: not configured yet, or publish_observed_forces false.
         self.observer: LiveObserver | None = None
 
     def configure(self, config: EstimatorConfig) -> str:
         """Start a new observer for ``config``; return what it does not observe ('' all)."""
+        if not config['publish_observed_forces']:
+            self.observer = None
+            return 'none published (publish_observed_forces is false)'
         self.observer = observer = LiveObserver(config)
         names = [VEHICLE] + (list(AXLES) if observer.settings.yaw_inertia > 0.0 else [])
         names += [w for w, known in zip(config.wheels, observer.settings.torque_known) if known]
@@ -51,7 +55,8 @@ class ObservedPublisher:
                 usable: np.ndarray) -> int:
         """Step the observer by one cycle and publish its finite forces; return how many."""
         observer = self.observer
-        assert observer is not None, 'configure() first'
+        if observer is None:  # not published
+            return 0
         forces = observer.step(stamp, inputs, effort, normal_load, usable)
         if forces is None:
             return 0
