@@ -14,7 +14,8 @@ The three targets run throughout, as the installed console scripts:
 
 A publisher process sends to one target at a time, in segments interleaved ABCCBA
 (pipeline, pair, node, node, pair, pipeline, ...), so a change of the machine's load
-falls on all alike. The
+falls on all alike, after WARM_UP_S of unmeasured traffic to each (best-effort inputs lose
+messages until the middleware's discovery has settled). The
 stamp of every message is its send time on the system clock; this process records each
 W/force and reports per target: cycles sent and answered (all four wheels), latency from
 the publish of a cycle's first message to its last W/force (median, p99), and the CPU of
@@ -65,6 +66,8 @@ ESTIMATED = ('pipeline', 'pair', 'baseline')
 BLOCK = ('pipeline', 'pair', 'baseline', 'node', 'node', 'baseline', 'pair', 'pipeline')
 RELIABLE = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE)
 CLOCK_TICKS = os.sysconf('SC_CLK_TCK')
+#: Seconds of traffic to each target before the measured segments.
+WARM_UP_S = 2.0
 JOINTS = [f'{w}_wheel_joint' for w in WHEELS] + [
     'front_left_steering_joint', 'front_right_steering_joint']
 
@@ -107,8 +110,8 @@ def run_publisher(rate: float, odom_rate: float, imu_rate: Optional[float],
     load, velocity, slip = WrenchStamped(), TwistStamped(), Vector3Stamped()
     load.wrench.force.z, velocity.twist.linear.x, slip.vector.x = 4000.0, 15.0, 0.02
     ticks = int(round(rate * segment_s))
-    for index, target in enumerate(segments):
-        print(f'start {index}', flush=True)
+
+    def send(target: str, ticks: int) -> None:
         for tick, _late in paced(rate, ticks):
             now = time.time_ns()
             if target in estimated:
@@ -125,6 +128,14 @@ def run_publisher(rate: float, odom_rate: float, imu_rate: Optional[float],
                     msg = (load, velocity, slip)[i % 3]
                     _stamp(msg, now)
                     publisher.publish(msg)
+    # A warm-up of every target, not measured (its stamps are before the first start):
+    # best-effort inputs lose messages until the middleware's discovery has settled.
+    for target in dict.fromkeys(segments):
+        send(target, int(round(rate * WARM_UP_S)))
+    time.sleep(0.5)
+    for index, target in enumerate(segments):
+        print(f'start {index} {time.time_ns()}', flush=True)
+        send(target, ticks)
         time.sleep(0.5)  # let the target answer before the next segment
         print(f'end {index} {ticks}', flush=True)
     node.destroy_node()
@@ -194,7 +205,7 @@ def measure(rate: float, odom_rate: float, segments: Sequence[str], segment_s: f
         lines: 'queue.Queue[str]' = queue.Queue()
         threading.Thread(target=lambda: [lines.put(line) for line in publisher.stdout],
                          daemon=True).start()
-        done = 0
+        done, measured_from = 0, None
         while done < len(segments):
             executor.spin_once(timeout_sec=0.01)
             while not lines.empty():
@@ -202,6 +213,7 @@ def measure(rate: float, odom_rate: float, segments: Sequence[str], segment_s: f
                 target = segments[int(words[1])]
                 pids = [p.pid for p in targets[target]]
                 if words[0] == 'start':
+                    measured_from = measured_from or int(words[2])
                     cpu_at[target] = [cpu_seconds(pid) for pid in pids]
                 else:
                     spent = [cpu_seconds(p) - at for p, at in zip(pids, cpu_at[target])]
@@ -219,7 +231,8 @@ def measure(rate: float, odom_rate: float, segments: Sequence[str], segment_s: f
         listener.destroy_node()
         rclpy.shutdown()
     for target, stamps in answers.items():
-        complete = {stamp: times for stamp, times in stamps.items() if len(times) >= 4}
+        complete = {stamp: times for stamp, times in stamps.items()
+                    if len(times) >= 4 and stamp >= (measured_from or 0)}
         result[target]['answered'] = len(complete)
         result[target]['latency_ns'] = sorted(max(t) - stamp for stamp, t in complete.items())
     return result
