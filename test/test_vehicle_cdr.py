@@ -14,6 +14,16 @@ from tire_force_node.messages.conversion import InputError
 TYPESTORE = get_typestore(Stores.ROS2_JAZZY)
 
 
+def with_fields(msg, fields):
+    """Return ``msg`` with each dotted field of ``fields`` (``'a.b': value``) set."""
+    for name, value in fields.items():
+        target, attribute = msg, name.split('.')
+        for part in attribute[:-1]:
+            target = getattr(target, part)
+        setattr(target, attribute[-1], value)
+    return msg
+
+
 def imu(frame_id='imu_link', **fields):
     msg = Imu()
     msg.header.frame_id = frame_id
@@ -23,12 +33,7 @@ def imu(frame_id='imu_link', **fields):
     msg.angular_velocity.x, msg.angular_velocity.y, msg.angular_velocity.z = 0.01, -0.02, 0.3
     # About 3 degrees of roll: up = (0, sin, cos) in the sensor frame.
     msg.orientation.x, msg.orientation.w = math.sin(0.026), math.cos(0.026)
-    for name, value in fields.items():
-        target, attribute = msg, name.split('.')
-        for part in attribute[:-1]:
-            target = getattr(target, part)
-        setattr(target, attribute[-1], value)
-    return msg
+    return with_fields(msg, fields)
 
 
 def odom(frame_id='odom', child='base_link', **fields):
@@ -40,12 +45,7 @@ def odom(frame_id='odom', child='base_link', **fields):
     msg.twist.twist.linear.z, msg.twist.twist.angular.x = 99.0, 77.0  # not read
     msg.pose.pose.orientation.y, msg.pose.pose.orientation.w = math.sin(0.01), math.cos(0.01)
     msg.pose.pose.position.x = 1234.5
-    for name, value in fields.items():
-        target, attribute = msg, name.split('.')
-        for part in attribute[:-1]:
-            target = getattr(target, part)
-        setattr(target, attribute[-1], value)
-    return msg
+    return with_fields(msg, fields)
 
 
 @pytest.mark.parametrize('frame_id', ['', 'a', 'imu', 'imu_lin', 'imu_link', 'x' * 13])

@@ -46,7 +46,10 @@ UNIT_TOLERANCE = 1e-3
 
 
 def _stamp(msg: Any) -> int:
-    stamp = stamp_ns(msg.header)
+    return _nonzero(stamp_ns(msg.header))
+
+
+def _nonzero(stamp: int) -> int:
     if stamp == 0:
         raise InputError('header stamp is zero: inputs are aligned by stamp, so every '
                          'message must be stamped')
@@ -129,14 +132,6 @@ _IMU_FLOATS = 37
 _ODOM_FLOATS = 85
 
 
-def _cdr_stamp(sec: int, nanosec: int) -> int:
-    stamp = stamp_from_fields(sec, nanosec)
-    if stamp == 0:
-        raise InputError('header stamp is zero: inputs are aligned by stamp, so every '
-                         'message must be stamped')
-    return stamp
-
-
 def _checked(fields: Sequence[str], values: Sequence[float]) -> Tuple[float, ...]:
     for field, value in zip(fields, values):
         if not math.isfinite(value):
@@ -156,7 +151,7 @@ def imu_from_cdr(data: bytes) -> Tuple[int, Tuple[float, ...]]:
     except cdr.MalformedMessage as error:
         raise InputError(f'malformed message: {error}') from None
     row = _checked(IMU_FIELDS, v[25:28] + v[13:16])
-    return _imu_row(_cdr_stamp(sec, nanosec), row, _Quaternion(*v[0:4]), v[4])
+    return _imu_row(_nonzero(stamp_from_fields(sec, nanosec)), row, _Quaternion(*v[0:4]), v[4])
 
 
 def odom_from_cdr(data: bytes) -> Tuple[int, Tuple[float, ...]]:
@@ -166,7 +161,7 @@ def odom_from_cdr(data: bytes) -> Tuple[int, Tuple[float, ...]]:
     except cdr.MalformedMessage as error:
         raise InputError(f'malformed message: {error}') from None
     row = _checked(ODOM_FIELDS, (v[43], v[44], v[48]))
-    return _cdr_stamp(sec, nanosec), row + up_direction(
+    return _nonzero(stamp_from_fields(sec, nanosec)), row + up_direction(
         _Quaternion(*v[3:7]), 'pose.pose.orientation', zero_is_level=True)
 
 

@@ -353,13 +353,14 @@ class SlipEstimator(Node):
                   float(result.camber[0, w]), float(result.normal_load[0, w]),
                   float(result.speed[0, w]))
                  for w, wheel in enumerate(config.wheels) if joints.usable[w]]
+        for w, wheel in enumerate(config.wheels):
+            if joints.usable[w] and result.airborne[0, w]:
+                self.counters.airborne[wheel] += 1
         self.counters.cycles += 1
         # The pipeline's forces go out first: a controller waits for W/force, not W/slip.
         if self.on_cycle is not None:
             self.on_cycle(stamp, cycle)
         for wheel, kappa, alpha, camber, normal_load, speed in cycle:
-            if result.airborne[0, config.wheels.index(wheel)]:
-                self.counters.airborne[wheel] += 1
             load, velocity, slip = self._outputs[wheel]
             # Serialized here (the messages conversion's bytes): rclpy objects cost more.
             load.publish(conversion.load_cdr(stamp, wheel, normal_load))
