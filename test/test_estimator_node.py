@@ -396,7 +396,7 @@ def test_a_backlog_of_imu_samples_is_taken_before_joint_states_are_decided(syste
         probe.set_parameters(max_wait=0.05)
 
 
-def test_a_looped_bag_restarts_the_estimate_and_lost_joints_are_counted(system, tmp_path):
+def test_a_looped_bag_restarts_the_estimate(system, tmp_path):
     node, feeder, _ = system
     start = next_start()
     first = drive.drive_messages(duration=0.5, start_ns=start + 5 * NS)
@@ -405,7 +405,8 @@ def test_a_looped_bag_restarts_the_estimate_and_lost_joints_are_counted(system, 
     spin_for(feeder.executor, 0.2)  # the last one waits max_wait for odometry after it
     before = node.counters.snapshot()
     feeder.clear()
-    # The same drive again, 5 s earlier (a looped bag), with 3 joint_states lost on the way.
+    # The same drive again, 5 s earlier (a looped bag), with 3 joint_states the stack never
+    # published (a gap in the stamps, none in the writer's numbers: none lost on the way).
     again = drive.drive_messages(duration=0.5, start_ns=start)
     joint_stamps = [stamp for topic, _, stamp, _ in again if topic == '/joint_states']
     lost = set(joint_stamps[10:13])
@@ -414,11 +415,34 @@ def test_a_looped_bag_restarts_the_estimate_and_lost_joints_are_counted(system, 
     spin_for(feeder.executor, 0.1)
     after = node.counters
     assert (after.time_jumps - before.time_jumps,
-            after.missed_joint_states - before.missed_joint_states) == (1, 3)
+            after.missed_joint_states - before.missed_joint_states) == (1, 0)
     expected = offline_outputs(tmp_path, again, node.config)
     for key, values in expected.items():
         got = [live_values(msg, key[1]) for msg in feeder.outputs[key]]
         assert got == [v for v in values if v[0] not in lost], key
+
+
+def test_joint_states_lost_in_a_full_input_queue_are_counted_exactly(system):
+    # 150 joint_states while the node does not run (a stalled process), stamped at no
+    # steady rate (send times of a busy stack): its best-effort queue keeps the last 100
+    # (INPUT_DEPTH); the 50 it never saw are counted from the writer's numbers.
+    node, feeder, _ = system
+    before = node.counters.snapshot()
+    stamp = next_start()
+    messages = drive.drive_messages(duration=1.5, start_ns=stamp)
+    joint_states = [m for topic, _, _, m in messages if topic == '/joint_states']
+    assert len(joint_states) == 150
+    for index, message in enumerate(joint_states):
+        stamp += (3 + 29 * index % 23) * 1_000_000  # 3 to 25 ms apart
+        message.header.stamp.sec, message.header.stamp.nanosec = divmod(stamp, NS)
+        feeder.publishers['/joint_states'].publish(serialize(message))
+    time.sleep(0.5)  # in the node's reader queue, none taken
+    assert spin_until(feeder.executor,
+                      lambda: node.counters.joint_states - before.joint_states == 100)
+    spin_for(feeder.executor, 0.7)  # no IMU: each waits out max_wait, none answered
+    after = node.counters
+    assert (after.joint_states - before.joint_states,
+            after.missed_joint_states - before.missed_joint_states) == (100, 50)
 
 
 def test_a_looped_bag_restarts_the_stateful_steps_too(system, tmp_path):

@@ -7,6 +7,7 @@ taken after it; ``tire_force_replay`` counts the slips that met a load of anothe
 """
 
 import re
+import time
 
 from bag_test_utils import make_drive_bag, NS
 from node_test_utils import (load_msg, node_and_probe, slip_msg, spin_for, spin_until,
@@ -232,20 +233,40 @@ def test_a_slip_whose_own_load_was_lost_is_dropped_not_answered_with_the_next(sy
     assert last.wrench.force.z == 5000.0
 
 
-def test_gaps_and_jumps_back_in_the_slip_stamps_are_counted(system):
+def test_slips_lost_on_the_way_are_counted_and_jumps_back_too(system):
     node, probe = system
     wheel, topic = 'rear_right', 'rear_right/force'
     base = 900 * NS
     before = node.counters(wheel)
-    stamps = [base + k * 10 * MS for k in range(8)] + [base + 100 * MS]  # 2 missed
-    stamps += [base - 50 * NS + k * 10 * MS for k in range(3)]  # a looped bag
+    # A gap in the stamps that the writer never filled (its numbers consecutive): nothing
+    # was lost on the way, nothing missed.
+    stamps = [base + k * 10 * MS for k in range(8)] + [base + 100 * MS]
     for stamp in stamps:
         send_answered(probe, wheel, stamp, 4000.0)
+    assert node.counters(wheel).missed_slips == before.missed_slips
+    # 12 slips while the node does not run (a stalled process): its best-effort input queue
+    # keeps the last input_depth (5); the 7 it never saw are counted, exactly, though
+    # their stamps come at no steady rate (send-time stamps of a busy stack), from which
+    # no count could tell a lost slip from a late one.
+    taken = node.counters(wheel).slip
+    stamp = base + 100 * MS
+    for interval in (3, 27, 14, 5, 22, 9, 30, 2, 17, 11, 25, 6):
+        stamp += interval * MS
+        probe.slip[wheel].publish(slip_msg(stamp, 0.05, 0.02))
+    time.sleep(0.3)  # in the node's reader queue, none taken
+    assert spin_until(probe.executor, lambda: node.counters(wheel).slip == taken + 5)
+    spin_for(probe.executor, 0.2)
     after = node.counters(wheel)
-    assert (after.missed_slips - before.missed_slips, after.time_jumps - before.time_jumps,
-            after.unpaired - before.unpaired) == (2, 1, 0)
+    assert (after.slip - taken, after.missed_slips - before.missed_slips) == (5, 7)
+    # A looped bag: its slips 5 s back are a time jump, answered.
+    looped = [base - 5 * NS + k * 10 * MS for k in range(3)]
+    for stamp in looped:
+        send_answered(probe, wheel, stamp, 4000.0)
+    after = node.counters(wheel)
+    assert (after.missed_slips - before.missed_slips,
+            after.time_jumps - before.time_jumps) == (7, 1)
     forces = probe.forces[topic][-3:]
-    assert [m.header.stamp.sec * NS + m.header.stamp.nanosec for m in forces] == stamps[-3:]
+    assert [m.header.stamp.sec * NS + m.header.stamp.nanosec for m in forces] == looped
 
 
 def test_slips_between_lower_rate_loads_are_not_held(system):

@@ -31,12 +31,11 @@ A slip is paired with the load and speed of its own stamp
 (:mod:`tire_force_node.messages.pairing`); when the executor takes it before a load or
 speed of its stamp that is due, it is held until that arrives, a newer one arrives, or
 ``load_timeout`` has passed on the steady clock (the loads waiting in the middleware are
-taken before that is decided). A held slip whose own
-load or speed was lost on the way is dropped and counted (``unpaired``), never answered
-with another cycle's. Gaps in a wheel's slip stamps count the slips that never arrived
-(``missed_slips``); a slip older than the wheel's previous one is a backwards time jump
-(a looped bag, a simulator reset): the wheel forgets its loads, speeds and held slips of
-the old time (``time_jumps``).
+taken before that is decided). A held slip whose own load or speed was lost on the way
+is dropped and counted (``unpaired``), never answered with another cycle's. Gaps in the
+writer's numbers of a wheel's slips (else in their stamps) count those never seen
+(``missed_slips``); a slip older than the wheel's previous one is a time jump back (a
+looped bag, a simulator reset): the wheel forgets its old time's inputs (``time_jumps``).
 
 Accepted slips are queued with the state of their arrival and answered in batches (one
 vectorized model call per batch, :mod:`tire_force_node.node.batch`): when the batch holds
@@ -295,16 +294,18 @@ class TireForceNode(Node):
             self._time_jump(wheel, stamp, 'velocity')
         self._release_if_complete(wheel)
 
-    def _on_slip(self, wheel: Wheel, data: bytes) -> None:
+    def _on_slip(self, wheel: Wheel, data: bytes, info: Dict[str, Any]) -> None:
         counters = wheel.counters
         counters.slip += 1
+        sequence = info.get('publication_sequence_number') or 0
         try:
             slip = read_input(data, conversion.slip_from_cdr, Vector3Stamped,
                               conversion.slip_from_msg)
         except conversion.InputError as error:
+            wheel.slip_stamps.see(0, sequence)  # received: no gap in the numbers
             self._problem(wheel, 'rejected_slip', f'{wheel.name}/slip rejected: {error}')
             return
-        if wheel.slip_stamps.see(slip.stamp_ns):
+        if wheel.slip_stamps.see(slip.stamp_ns, sequence):
             self._time_jump(wheel, slip.stamp_ns, 'slip')
         counters.missed_slips = wheel.slip_stamps.missed
         state = self._state

@@ -19,7 +19,8 @@ row. Both are the offline tool's code, so for a stack that stamps its three topi
 the outputs equal ``tire_force_estimate``'s. Stale IMU or odometry means no output for that
 message; that, missing joints and rejected messages are counted and reported on
 ``/diagnostics`` (:mod:`tire_force_node.node.estimator_diagnostics`), as are the
-joint_states lost on the way (gaps in their stamps, :mod:`tire_force_node.node.stamp_gaps`).
+joint_states lost on the way (gaps in their writers' publication sequence numbers, else in
+their stamps: :mod:`tire_force_node.node.stamp_gaps`).
 A joint_states stamp older than the one before is a backwards time jump (a looped bag, a
 simulator reset): the messages and samples of the old time are dropped, and the node goes
 on with the new.
@@ -279,15 +280,17 @@ class SlipEstimator(Node):
         self._take_sensors()
         self._release()
 
-    def _on_joint_states(self, msg: JointState) -> None:
+    def _on_joint_states(self, msg: JointState, info: Dict[str, Any]) -> None:
         self.counters.joint_states += 1
         self._take_sensors()
+        sequence = info.get('publication_sequence_number') or 0
         try:
             stamp, names, velocity, position = vehicle.joint_state_from_msg(msg)
         except conversion.InputError as error:
+            self._joint_stamps.see(0, sequence)  # received: no gap in the numbers
             self._problem('rejected', f'joint_states rejected: {error}')
             return
-        if self._joint_stamps.see(stamp):
+        if self._joint_stamps.see(stamp, sequence):
             dropped = self._aligner.forget_after(stamp)
             self._steering.clear()
             # Its steps of state (w', attitude filter, observer) start afresh: stepped by a

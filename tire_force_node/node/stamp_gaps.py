@@ -1,8 +1,11 @@
 """
-One input stream's stamps watched for what the node never saw: gaps and jumps back in time.
+One input stream watched for what the node never saw (messages lost) and for jumps back in time.
 
-Pure Python (no ROS). A stream from one publisher comes in stamp order at a steady rate;
-under load a best-effort input loses messages on the way, which no callback sees. They
+Pure Python (no ROS). Under load a best-effort input loses messages on the way, which no
+callback sees. Where the middleware numbers its messages (rclpy's message info: the
+writer's publication sequence number), the gaps in those numbers count them exactly
+(:mod:`tire_force_node.node.sequence_gaps`). Without numbers, the stamps count them: a
+stream from one publisher comes in stamp order at a steady rate, and lost messages
 show as gaps: an interval of more than 1.5 periods between two stamps received means
 ``round(interval / period) - 1`` messages missed.
 
@@ -31,6 +34,8 @@ from __future__ import annotations
 from collections import deque
 from typing import Deque, List, Sequence
 
+from tire_force_node.node.sequence_gaps import SequenceGaps
+
 #: Intervals received before the period is known (their gaps counted then): enough to
 #: tell a steady rate from none.
 PERIOD_INTERVALS = 8
@@ -40,12 +45,14 @@ WINDOW = 64
 
 
 class StampGaps:
-    """Count the messages missed between stamps received, and the jumps back."""
+    """Count the messages missed (by sequence numbers, else stamps), and the jumps back."""
 
     def __init__(self) -> None:
         """Start with no stamp seen."""
         self.previous_ns = 0
-        self.missed = 0
+        self._stamp_missed = 0
+        self._sequences = SequenceGaps()
+        self._numbered = False
         self.jumps = 0
         self._intervals: Deque[int] = deque(maxlen=WINDOW)
         # Intervals received before the period was known: counted when it is.
@@ -63,12 +70,21 @@ class StampGaps:
         period = period_of(self._intervals)
         return period if steady(self._intervals, period) else 0
 
-    def see(self, stamp_ns: int) -> bool:
-        """
-        Take a received stamp; return True when it jumped back in time.
+    @property
+    def missed(self) -> int:
+        """Return the messages missed: by their sequence numbers once any came with one."""
+        return self._sequences.missed if self._numbered else self._stamp_missed
 
-        Unstamped messages (0) and repeats of the previous stamp are left out.
+    def see(self, stamp_ns: int, sequence: int = 0) -> bool:
         """
+        Take a received stamp and its publication sequence number; True: time jumped back.
+
+        ``sequence`` 0: none known (the stamps then count what is missed). Unstamped
+        messages (0) and repeats of the previous stamp count no gap and no jump.
+        """
+        if sequence > 0:
+            self._numbered = True
+            self._sequences.see(sequence)
         if not stamp_ns or stamp_ns == self.previous_ns:
             return False
         previous, self.previous_ns = self.previous_ns, stamp_ns
@@ -77,6 +93,8 @@ class StampGaps:
         if stamp_ns < previous:
             self.jumps += 1
             return True
+        if self._numbered:  # counted exactly by the numbers
+            return False
         interval = stamp_ns - previous
         self._intervals.append(interval)
         if len(self._intervals) < PERIOD_INTERVALS:
@@ -89,7 +107,7 @@ class StampGaps:
             period = self._period = self.period_ns()
             self._since_read = 0
         if period:  # else stamped at no steady rate: nothing known to be missed
-            self.missed += sum(missed_in(d, period) for d in [*self._uncounted, interval])
+            self._stamp_missed += sum(missed_in(d, period) for d in [*self._uncounted, interval])
         self._uncounted.clear()
         return False
 
