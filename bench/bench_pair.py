@@ -40,6 +40,7 @@ from pathlib import Path
 import queue
 import signal
 import statistics
+import struct
 import subprocess
 import sys
 import threading
@@ -53,8 +54,10 @@ import rclpy
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.qos import QoSProfile, ReliabilityPolicy
+from rclpy.serialization import serialize_message
 from sensor_msgs.msg import Imu, JointState
 from tire_force_node.common.share import executable
+from tire_force_node.messages.cdr import read_stamped
 
 WHEELS = ('front_left', 'front_right', 'rear_left', 'rear_right')
 NAMESPACES = {'pipeline': '/bench/pipeline', 'pair': '/bench/pair', 'node': '/bench/node',
@@ -65,6 +68,8 @@ DEFAULT_TARGETS = ('pipeline', 'pair', 'node')
 ESTIMATED = ('pipeline', 'pair', 'baseline')
 BLOCK = ('pipeline', 'pair', 'baseline', 'node', 'node', 'baseline', 'pair', 'pipeline')
 RELIABLE = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE)
+#: A little-endian CDR header's stamp (after the 4 encapsulation bytes): sec, nanosec.
+STAMP = struct.Struct('<iI')
 CLOCK_TICKS = os.sysconf('SC_CLK_TCK')
 #: Seconds of traffic to each target before the measured segments.
 WARM_UP_S = 2.0
@@ -78,8 +83,12 @@ def cpu_seconds(pid: int) -> float:
     return (int(fields[11]) + int(fields[12])) / CLOCK_TICKS
 
 
-def _stamp(msg, now_ns: int) -> None:
-    msg.header.stamp.sec, msg.header.stamp.nanosec = divmod(now_ns, 1_000_000_000)
+def _stamped(data: bytearray, now_ns: int) -> bytes:
+    """Return serialized message ``data`` stamped ``now_ns`` (its header's sec, nanosec)."""
+    # Serialized once, stamped in place: the benchmark's publisher and listener run on the
+    # same two cores as the targets, and rclpy message objects cost them most of a core.
+    STAMP.pack_into(data, 4, *divmod(now_ns, 1_000_000_000))
+    return bytes(data)
 
 
 def run_publisher(rate: float, odom_rate: float, imu_rate: Optional[float],
@@ -109,25 +118,26 @@ def run_publisher(rate: float, odom_rate: float, imu_rate: Optional[float],
     odom.twist.twist.linear.x, odom.twist.twist.angular.z = 15.0, 0.1
     load, velocity, slip = WrenchStamped(), TwistStamped(), Vector3Stamped()
     load.wrench.force.z, velocity.twist.linear.x, slip.vector.x = 4000.0, 15.0, 0.02
+    joints_cdr, imu_cdr, odom_cdr, *direct_cdr = (
+        bytearray(serialize_message(msg)) for msg in (joints, imu, odom, load, velocity, slip))
+    if joints_cdr[:2] != b'\x00\x01':
+        raise SystemExit('rclpy serialized big-endian CDR: STAMP is little-endian')
     ticks = int(round(rate * segment_s))
 
     def send(target: str, ticks: int) -> None:
         for tick, _late in paced(rate, ticks):
             now = time.time_ns()
             if target in estimated:
+                joints_out, imu_out, odom_out = estimated[target]
                 # Odometry first, as a stack's 50 Hz odometry lands beside a cycle.
-                sends = ((odom,) if tick % odom_every == 0 else ()) + \
-                    ((imu,) if tick % imu_every == 0 else ()) + (joints,)
-                publishers = dict(zip(('joints', 'imu', 'odom'), estimated[target]))
-                for msg in sends:
-                    _stamp(msg, now)
-                    publishers['odom' if msg is odom else 'imu' if msg is imu
-                               else 'joints'].publish(msg)
+                if tick % odom_every == 0:
+                    odom_out.publish(_stamped(odom_cdr, now))
+                if tick % imu_every == 0:
+                    imu_out.publish(_stamped(imu_cdr, now))
+                joints_out.publish(_stamped(joints_cdr, now))
             else:
                 for i, publisher in enumerate(direct):
-                    msg = (load, velocity, slip)[i % 3]
-                    _stamp(msg, now)
-                    publisher.publish(msg)
+                    publisher.publish(_stamped(direct_cdr[i % 3], now))
     # A warm-up of every target, not measured (its stamps are before the first start):
     # best-effort inputs lose messages until the middleware's discovery has settled.
     for target in dict.fromkeys(segments):
@@ -187,12 +197,12 @@ def measure(rate: float, odom_rate: float, segments: Sequence[str], segment_s: f
     executor.add_node(listener)
     answers: Dict[str, Dict[int, List[int]]] = {t: {} for t in chosen}
 
-    def record(target: str, msg: WrenchStamped) -> None:
-        stamp = msg.header.stamp.sec * 1_000_000_000 + msg.header.stamp.nanosec
-        answers[target].setdefault(stamp, []).append(time.time_ns())
+    def record(target: str, data: bytes) -> None:
+        sec, nanosec, _ = read_stamped(data, 0, 0)
+        answers[target].setdefault(sec * 1_000_000_000 + nanosec, []).append(time.time_ns())
     subscriptions = [listener.create_subscription(
-        WrenchStamped, f'{ns}/{w}/force', lambda msg, t=target: record(t, msg), RELIABLE)
-        for target, ns in NAMESPACES.items() if target in chosen for w in WHEELS]
+        WrenchStamped, f'{ns}/{w}/force', lambda data, t=target: record(t, data), RELIABLE,
+        raw=True) for target, ns in NAMESPACES.items() if target in chosen for w in WHEELS]
     result = {t: {'sent': 0, 'cpu_s': 0.0, 'estimator_cpu_s': 0.0} for t in chosen}
     publisher = subprocess.Popen(
         [sys.executable, __file__, 'publish', '--rate', str(rate), '--odom-rate',

@@ -12,13 +12,15 @@ the force moves in that lag.
 
 import itertools
 import math
+import time
 
 from node_test_utils import NS, Probe, ros_context, spin_for, spin_until
 import numpy as np
 import pytest
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.parameter import Parameter
-from test_estimator_node import Feeder, offline_run
+from test_estimator_node import Feeder, live_values, offline_run
+from tire_force_node.bag.store import serialize
 from tire_force_node.car_logs import estimate as offline
 from tire_force_node.messages.observed import observed_wrenches
 from tire_force_node.node.pipeline import make_pipeline
@@ -191,3 +193,53 @@ def test_observed_forces_switched_off_are_not_published_and_the_rest_is(system):
     finally:
         node.set_parameters([Parameter('publish_observed_forces', value=True)])
     assert node.counters.unobserved != 'none published (publish_observed_forces is false)'
+
+
+def relative(messages, start_ns):
+    """Return [(stamp - start_ns, frame_id, values)] of recorded WrenchStamped messages."""
+    return [(msg.header.stamp.sec * NS + msg.header.stamp.nanosec - start_ns,
+             msg.header.frame_id, (msg.wrench.force.x, msg.wrench.force.y,
+                                   msg.wrench.force.z, msg.wrench.torque.z))
+            for msg in messages]
+
+
+def test_a_backlog_is_answered_as_one_block_with_the_numbers_of_one_cycle_at_a_time(system):
+    # A process that has fallen behind takes every joint_states waiting and answers them as
+    # one block: one estimate, one observer run, one force evaluation (the pipeline). The
+    # same drive (the same values, stamps shifted) answered one cycle at a time must give
+    # the same numbers, every output, to the last bit.
+    node, feeder, probe = system
+    forces = [f'/{wheel}/force' for wheel in drive.WHEELS]
+    for topic in forces:
+        if topic not in probe.forces:
+            probe.subscribe(topic)
+    outputs = [f'/{name}/observed_force' for name in PUBLISHED]
+    if getattr(node, 'companions', ()):  # the pipeline: its forces too
+        outputs += forces
+    runs = []
+    for backlog in (False, True):
+        start = next(_STARTS)
+        messages = observed_drive(start, duration=0.4)  # 40 joint_states, 80 IMU, 20 odom
+        assert node.set_parameters([Parameter('max_wait', value=1.0)])[0].successful
+        probe.clear()
+        feeder.clear()
+        if backlog:
+            cycles = node.counters.cycles
+            for topic, _, _, message in messages:  # all waiting before the node runs
+                feeder.publishers[topic].publish(serialize(message))
+            time.sleep(0.5)
+            assert spin_until(feeder.executor, lambda: node.counters.cycles > cycles, 10.0)
+            assert node.counters.cycles - cycles >= 30  # a block, not cycle by cycle
+        else:
+            feeder.send(node, messages)
+        assert spin_until(feeder.executor,
+                          lambda: len(probe.forces['/vehicle/observed_force']) >= 40 - WINDOW,
+                          20.0)
+        spin_for(feeder.executor, 1.2)  # the last one waits max_wait for odometry after it
+        runs.append(({topic: relative(probe.forces[topic], start) for topic in outputs},
+                     {key: [(stamp - start, values) for stamp, values in
+                            (live_values(msg, key[1]) for msg in received)]
+                      for key, received in feeder.outputs.items()}))
+    one_at_a_time, block = runs
+    assert all(one_at_a_time[0][topic] for topic in outputs)
+    assert one_at_a_time == block

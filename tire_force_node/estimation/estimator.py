@@ -41,6 +41,12 @@ class Inputs:
     roll: Optional[np.ndarray] = None
     pitch: Optional[np.ndarray] = None
 
+    def row(self, index: int) -> 'Inputs':
+        """Return instant ``index`` alone (every array one row long, None kept None)."""
+        return Inputs(*(None if value is None else value[index:index + 1] for value in (
+            self.joint_velocity, self.steering, self.vx, self.vy, self.yaw_rate,
+            self.specific_force, self.roll, self.pitch)))
+
 
 @dataclass(frozen=True)
 class Estimates:

@@ -96,7 +96,7 @@ class TireForceNode(Node):
         Declare the parameters, build every model and create the topics.
 
         ``subscribe_inputs=False`` (the pipeline, :mod:`tire_force_node.node.pipeline`):
-        no input topics; cycles come through :meth:`answer_cycle`.
+        no input topics; cycles come through :meth:`answer_cycles`.
 
         Raises ``ValueError`` or an rclpy ``ParameterException`` when a parameter given at
         start (params file, ``-p``) is invalid; the text names the parameter.
@@ -338,32 +338,32 @@ class TireForceNode(Node):
                       'is older than the one before: time jumped back; inputs of the old '
                       f'time forgotten ({decided} held slip(s) decided first)')
 
-    def answer_cycle(self, stamp_ns: int,
-                     inputs: Sequence[Tuple[str, float, float, float, float, float]]) -> None:
+    def answer_cycles(self, cycles: Sequence[Tuple[int, Sequence[Tuple[
+            str, float, float, float, float, float]]]]) -> None:
         """
-        Answer one cycle handed over in-process (the pipeline): its forces, published now.
+        Answer cycles [(stamp ns, inputs)] handed over in-process (the pipeline) now.
 
-        ``inputs``: per wheel (name, slip ratio, slip angle rad, camber rad, normal load N,
-        wheel-plane speed m/s), the values the estimator publishes on W/slip, W/load and
-        W/velocity; answered as those messages would be, with the state of now.
+        Inputs per wheel (name, slip ratio, slip angle rad, camber rad, normal load N, speed
+        m/s): what W/slip, W/load, W/velocity carry, answered with the state of now.
         """
         state = self._state
-        for name, kappa, alpha, camber, normal_load, speed in inputs:
-            wheel = self._wheel_named[name]
-            counters = wheel.counters
-            counters.slip += 1
-            counters.load += 1
-            counters.velocity += 1
-            if not all(math.isfinite(v) for v in (kappa, alpha, camber, normal_load, speed)):
-                self._problem(wheel, 'rejected_slip', f'{name} at {_stamp_text(stamp_ns)}: '
-                              'an input is not finite: no output')
-                continue
-            if normal_load <= 0.0:
-                counters.airborne += 1
-            wheel.speed_source = wheel.velocity_topic
-            self._queue.append(QueuedSlip(wheel, state, stamp_ns, batch.Sample(
-                kappa, alpha, normal_load, speed, camber)))
-            self._queued_wheels.add(name)
+        for stamp_ns, inputs in cycles:
+            for name, kappa, alpha, camber, normal_load, speed in inputs:
+                wheel = self._wheel_named[name]
+                counters = wheel.counters
+                counters.slip += 1
+                counters.load += 1
+                counters.velocity += 1
+                if not all(math.isfinite(v) for v in (kappa, alpha, camber, normal_load,
+                                                      speed)):
+                    self._problem(wheel, 'rejected_slip', f'{name} at {_stamp_text(stamp_ns)}'
+                                  ': an input is not finite: no output')
+                    continue
+                counters.airborne += normal_load <= 0.0
+                wheel.speed_source = wheel.velocity_topic
+                self._queue.append(QueuedSlip(wheel, state, stamp_ns, batch.Sample(
+                    kappa, alpha, normal_load, speed, camber)))
+                self._queued_wheels.add(name)
         self._flush()
 
     def _release_if_complete(self, wheel: Wheel) -> None:

@@ -4,10 +4,11 @@ The pair in one process: ``tire_slip_estimator`` and ``tire_force_node``, no DDS
 ``tire_force_pipeline`` runs both nodes, under their own names, in one executor: each has
 its parameters (the pair's YAML applies unchanged, ``ros2 param`` reaches either), and
 the topics are the pair's (``W/slip``, ``W/load``, ``W/velocity``, ``W/force``, markers,
-``/diagnostics``). The force node subscribes to no input: the estimator hands each cycle
-it publishes straight to :meth:`TireForceNode.answer_cycle` in the same callback, so the
+``/diagnostics``). The force node subscribes to no input: the estimator hands the cycles
+it publishes straight to :meth:`TireForceNode.answer_cycles` in the same callback, so the
 forces of a cycle go out before the next message is taken, bit-identical to the two
-processes' (the same values, the same model call).
+processes' (the same values, the same models). When the process has fallen behind, the
+joint_states waiting are estimated and their forces computed as one block.
 """
 
 from __future__ import annotations
@@ -36,7 +37,7 @@ def make_pipeline(**kwargs: Any) -> SlipEstimator:
     except BaseException:
         estimator.destroy_node()
         raise
-    estimator.on_cycle = force.answer_cycle
+    estimator.on_cycles = force.answer_cycles
     estimator.companions = (force,)
     destroy = estimator.destroy_node
 

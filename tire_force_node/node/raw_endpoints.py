@@ -62,17 +62,18 @@ def read_input(data: bytes, from_cdr: Callable[[bytes], Value], msg_type: Any,
         return from_msg(msg)
 
 
-def take_waiting(subscription: Any, limit: int = 100) -> Iterator[Any]:
+def take_waiting(subscription: Any, limit: int = 100, info: bool = False) -> Iterator[Any]:
     """
     Yield the messages waiting in ``subscription``'s reader now (at most ``limit``).
 
     The executor takes one message per subscription per wait round, timers first: a
     callback that must decide on what has arrived (a deadline, an alignment) takes the
-    rest itself, as the executor would (``Executor._take_subscription``).
+    rest itself, as the executor would (``Executor._take_subscription``). ``info``: yield
+    (message, message info) pairs, as a callback with two arguments gets them.
     """
     for _ in range(limit):
         with subscription.handle:
             taken = subscription.handle.take_message(subscription.msg_type, subscription.raw)
         if taken is None:
             return
-        yield taken[0]
+        yield taken if info else taken[0]

@@ -29,7 +29,9 @@ The executor takes one message per subscription per wait round; the IMU comes at
 the joint_states rate, so on a busy machine its samples would queue up behind and a
 joint_states message would find them "late". Each callback therefore takes every IMU and
 odometry sample already waiting (:func:`tire_force_node.node.raw_endpoints.take_waiting`)
-before it decides anything.
+before it decides anything; a joint_states callback takes the joint_states waiting too,
+and the messages released together are estimated as one block (the offline tool's rows:
+the same numbers), so a node that fell behind catches up at less cost per cycle.
 
 Parameters follow the force node's pattern: a set is validated as a whole in the on-set
 callback (:func:`tire_force_node.estimation.build_config`), which prepares the new immutable
@@ -162,8 +164,9 @@ class SlipEstimator(Node):
                                       event_callbacks=NO_SUBSCRIPTION_EVENTS),
              self._add_odom)]
         self._joint_stamps = StampGaps()
-        self.create_subscription(JointState, 'joint_states', self._on_joint_states, inputs,
-                                 event_callbacks=NO_SUBSCRIPTION_EVENTS)
+        self._joint_states = self.create_subscription(
+            JointState, 'joint_states', self._on_joint_states, inputs,
+            event_callbacks=NO_SUBSCRIPTION_EVENTS)
         self._steady = Clock(clock_type=ClockType.STEADY_TIME)
         self._wait_timer = self.create_timer(1.0, self._on_wait_timer, clock=self._steady,
                                              autostart=False)
@@ -174,9 +177,10 @@ class SlipEstimator(Node):
         self._forces: List[Optional[Tuple[float, float]]] = [None] * len(wheels)
         self._force_stamps: List[int] = [0] * len(wheels)
         self._steering: 'OrderedDict[int, Any]' = OrderedDict()
-        #: Called with (stamp, per-wheel inputs) after each cycle is published (the
-        #: pipeline hands it to its force node: :mod:`tire_force_node.node.pipeline`).
-        self.on_cycle: Optional[Callable[[int, List[CycleInput]], None]] = None
+        #: Called with [(stamp, per-wheel inputs)] of the cycles of a block, before their
+        #: W/slip, W/load, W/velocity are published (the pipeline hands them to its force
+        #: node: :mod:`tire_force_node.node.pipeline`).
+        self.on_cycles: Optional[Callable[[List[Tuple[int, List[CycleInput]]]], None]] = None
         if config['publish_markers']:
             self._markers = self.create_publisher(MarkerArray, 'markers', 10)
             for index, wheel in enumerate(wheels):
@@ -281,8 +285,19 @@ class SlipEstimator(Node):
         self._release()
 
     def _on_joint_states(self, msg: JointState, info: Dict[str, Any]) -> None:
-        self.counters.joint_states += 1
         self._take_sensors()
+        self._add_joint_states(msg, info)
+        # Behind (a stall, a busy machine), the messages waiting are taken now and answered
+        # as one block (one estimate, one force evaluation): a backlog costs less per cycle
+        # than the cycles that made it, and the node catches up.
+        for waiting, waiting_info in take_waiting(self._joint_states, INPUT_DEPTH, info=True):
+            self._add_joint_states(waiting, waiting_info)
+        self._take_sensors()
+        self._release()
+
+    def _add_joint_states(self, msg: JointState, info: Dict[str, Any]) -> None:
+        """Check one joint_states message and queue it for its IMU and odometry."""
+        self.counters.joint_states += 1
         sequence = info.get('publication_sequence_number') or 0
         try:
             stamp, names, velocity, position = vehicle.joint_state_from_msg(msg)
@@ -303,7 +318,6 @@ class SlipEstimator(Node):
         joints = self._reader.read(names, velocity, position)
         effort = self._reader.efforts(names, msg.effort)
         self._aligner.push(stamp, self._now_s(), (self._config, joints, effort))
-        self._release()
 
     def _now_s(self) -> float:
         return self._steady.now().nanoseconds / conversion.NS_PER_S
@@ -315,15 +329,29 @@ class SlipEstimator(Node):
     def _release(self) -> None:
         """Answer every joint_states message that is decided; time the next one's wait."""
         now = self._now_s()
-        for item in self._aligner.release(now):
-            self._answer(item)
+        self._answer(self._aligner.release(now))
         deadline = self._aligner.next_deadline()
         if deadline is not None:
             self._wait_timer.timer_period_ns = _ns(max(deadline - now, MIN_WAIT_S))
             self._wait_timer.reset()
 
-    def _answer(self, item: Released) -> None:
-        config, joints, effort = item.payload
+    def _answer(self, items: Sequence[Released]) -> None:
+        """Answer released messages in stamp order: a run of one config as one block."""
+        block: List[Released] = []
+        for item in items:
+            config = item.payload[0]
+            if not self._has_output(item):
+                continue
+            if block and block[0].payload[0] is not config:
+                self._publish(block)
+                block = []
+            block.append(item)
+        if block:
+            self._publish(block)
+
+    def _has_output(self, item: Released) -> bool:
+        """Count and say a released message's problems; False: it gets no output."""
+        config, joints, _ = item.payload
         at = _stamp_text(item.stamp_ns)
         if item.waited_out:
             self._problem('waited_out', f'joint_states at {at} waited max_wait '
@@ -334,43 +362,53 @@ class SlipEstimator(Node):
             self._problem(f'stale_{name}', f'joint_states at {at}: no {name} within '
                           f'{name}_timeout {config[name + "_timeout"]:g} s: no output')
         if stale:
-            return
+            return False
         if HELD in (item.imu_outcome, item.odom_outcome):
             self.counters.held += 1
         if joints.missing:
             self._problem('missing_joints', f'joint_states at {at}: missing '
                           f'{", ".join(joints.missing)}: no output for its wheel')
-        self._publish(config, item, joints, effort)
+        return True
 
-    def _publish(self, config: EstimatorConfig, item: Released, joints: WheelJoints,
-                 effort: np.ndarray) -> None:
-        stamp = item.stamp_ns
+    def _publish(self, items: Sequence[Released]) -> None:
+        """Estimate and publish messages of one config (in stamp order) as one block."""
+        config = items[0].payload[0]
         if self._motion.config is not config:  # a message of the set before the last one
             self._motion = BodyMotion(config)
             self._configure_observed(config)
-        inputs = aligned_inputs(self._motion, np.array([stamp], dtype=np.int64),
-                                joints.velocity[None], joints.steering[None], item.imu[None],
-                                item.odom[None])
+        joints: List[WheelJoints] = [item.payload[1] for item in items]
+        stamps = [item.stamp_ns for item in items]
+        # Rows of N instants, as the offline tool's: the same steps, the same numbers.
+        inputs = aligned_inputs(self._motion, np.array(stamps, dtype=np.int64),
+                                np.stack([j.velocity for j in joints]),
+                                np.stack([j.steering for j in joints]),
+                                np.stack([item.imu for item in items]),
+                                np.stack([item.odom for item in items]))
         result = estimate(config, inputs)
-        cycle = [(wheel, float(result.slip_ratio[0, w]), float(result.slip_angle[0, w]),
-                  float(result.camber[0, w]), float(result.normal_load[0, w]),
-                  float(result.speed[0, w]))
-                 for w, wheel in enumerate(config.wheels) if joints.usable[w]]
-        for w, wheel in enumerate(config.wheels):
-            if joints.usable[w] and result.airborne[0, w]:
-                self.counters.airborne[wheel] += 1
-        self.counters.cycles += 1
+        cycles = []
+        for row, (stamp, wheels) in enumerate(zip(stamps, joints)):
+            cycles.append((stamp, [
+                (wheel, float(result.slip_ratio[row, w]), float(result.slip_angle[row, w]),
+                 float(result.camber[row, w]), float(result.normal_load[row, w]),
+                 float(result.speed[row, w]))
+                for w, wheel in enumerate(config.wheels) if wheels.usable[w]]))
+            for w, wheel in enumerate(config.wheels):
+                if wheels.usable[w] and result.airborne[row, w]:
+                    self.counters.airborne[wheel] += 1
+        self.counters.cycles += len(items)
         # The pipeline's forces go out first: a controller waits for W/force, not W/slip.
-        if self.on_cycle is not None:
-            self.on_cycle(stamp, cycle)
-        for wheel, kappa, alpha, camber, normal_load, speed in cycle:
-            load, velocity, slip = self._outputs[wheel]
-            # Serialized here (the messages conversion's bytes): rclpy objects cost more.
-            load.publish(conversion.load_cdr(stamp, wheel, normal_load))
-            velocity.publish(conversion.speed_cdr(stamp, wheel, speed))
-            slip.publish(conversion.slip_cdr(stamp, wheel, kappa, alpha, camber))
-        self._observed.publish(stamp, inputs, effort, result.normal_load, joints.usable)
-        self._steering[stamp] = joints.steering
+        if self.on_cycles is not None:
+            self.on_cycles(cycles)
+        for row, (stamp, cycle) in enumerate(cycles):
+            for wheel, kappa, alpha, camber, normal_load, speed in cycle:
+                load, velocity, slip = self._outputs[wheel]
+                # Serialized here (the messages conversion's bytes): rclpy objects cost more.
+                load.publish(conversion.load_cdr(stamp, wheel, normal_load))
+                velocity.publish(conversion.speed_cdr(stamp, wheel, speed))
+                slip.publish(conversion.slip_cdr(stamp, wheel, kappa, alpha, camber))
+            self._observed.publish(stamp, inputs.row(row), items[row].payload[2],
+                                   result.normal_load[row:row + 1], joints[row].usable)
+            self._steering[stamp] = joints[row].steering
         while len(self._steering) > STEERING_KEPT:
             self._steering.popitem(last=False)
 
