@@ -153,8 +153,14 @@ class LivePair:
                     spin_until(self.executor, lambda: self.answered.get(before, 0) >= 4,
                                10.0)
             self.publishers[topic].publish(serialize(message))
-        assert spin_until(self.executor, lambda: len(self.received) >= target, 30.0), \
-            f'{len(self.received) - target + expected} of {expected} forces'
+        if not spin_until(self.executor, lambda: len(self.received) >= target, 30.0):
+            unanswered = [index for index, stamp in enumerate(joint_stamps)
+                          if self.answered.get(stamp, 0) < 4]
+            raise AssertionError(
+                f'{len(self.received) - target + expected} of {expected} forces; joint_states '
+                f'not answered by all 4 wheels: {unanswered[:10]} of {len(joint_stamps)}; '
+                + '; '.join(f'{name}: {log.read_text()[-1500:]}'
+                            for name, log in self.logs.items()))
 
     def set_parameters(self, name, **values):
         """Set parameters of node ``name`` through its SetParameters service (ros2 param set)."""
