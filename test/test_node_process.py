@@ -11,6 +11,7 @@ import time
 
 from node_test_utils import (CONFIG, DISCOVERY_S, EXECUTABLE, NS, Probe, ros_context,
                              spin_until, start_node, stop_process, WHEELS, wrench_tuple)
+from process_timing import stop_once
 import pytest
 import rclpy
 from rclpy.executors import SingleThreadedExecutor
@@ -125,13 +126,13 @@ def test_model_switched_and_rejected_from_another_process(car):
 
 def test_clean_shutdown_on_one_sigint(car):
     process, _, log = car
-    started = time.monotonic()
-    process.send_signal(signal.SIGINT)
-    returncode = stop_process(process, timeout_s=10.0)
-    elapsed = time.monotonic() - started
+    # One signal (stop_process would send another while the node is still stopping).
+    returncode, own, wall = stop_once(process, signal.SIGINT)
     output = log.read_text()
     assert returncode == 0, output
-    assert elapsed < STOP_WITHIN_S, f'stopped after {elapsed:.2f} s'
+    # The node's own time: on a loaded machine its main thread waits seconds in the run
+    # queue for the 0.2 s of CPU its shutdown needs (test/process_timing.py).
+    assert own < STOP_WITHIN_S, f'stopped after {own:.2f} s of its own ({wall:.2f} s wall)'
     assert 'Traceback' not in output
 
 
@@ -143,11 +144,9 @@ def test_clean_shutdown_on_sigterm(context, tmp_path):
     executor.add_node(watcher)
     try:
         assert spin_until(executor, lambda: 'term_test' in watcher.get_node_names())
-        started = time.monotonic()
-        returncode = stop_process(process, sig=signal.SIGTERM)
-        elapsed = time.monotonic() - started
+        returncode, own, wall = stop_once(process, signal.SIGTERM)
         assert returncode == 0, log.read_text()
-        assert elapsed < STOP_WITHIN_S, f'stopped after {elapsed:.2f} s'
+        assert own < STOP_WITHIN_S, f'stopped after {own:.2f} s of its own ({wall:.2f} s wall)'
     finally:
         executor.remove_node(watcher)
         watcher.destroy_node()
