@@ -62,3 +62,26 @@ def stop_once(process: subprocess.Popen, sig: int,
     if None in before + after:
         return returncode, wall, wall
     return returncode, wall - sum(b - a for a, b in zip(before, after)), wall
+
+
+class OwnClock:
+    """
+    The wall time since it was made, less this thread's run-queue wait since then.
+
+    What the code of this thread took itself (running, or blocked on a timer or a message),
+    as :func:`stop_once` takes it of a process: an in-process node spun by this thread,
+    its messages delivered in this thread, is timed so whatever else runs on the machine.
+    """
+
+    def __init__(self) -> None:
+        """Start now."""
+        self._wall = time.monotonic()
+        self._waited = _run_queue_wait_s('thread-self')
+
+    def seconds(self) -> float:
+        """Return the own time since the start, s (the wall time where /proc counts none)."""
+        wall = time.monotonic() - self._wall
+        waited = _run_queue_wait_s('thread-self')
+        if waited is None or self._waited is None:
+            return wall
+        return wall - (waited - self._waited)

@@ -13,6 +13,7 @@ from geometry_msgs.msg import Vector3Stamped
 from nav_msgs.msg import Odometry
 from node_test_utils import NS, Probe, ros_context, spin_for, spin_until
 import numpy as np
+from process_timing import OwnClock
 import pytest
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
@@ -159,10 +160,12 @@ def test_a_max_wait_set_at_runtime_is_the_time_a_message_then_waits():
             (result,) = probe.set_parameters(max_wait=0.05)
             assert result.successful, result.reason
             slips.clear()
-            sent = time.monotonic()
+            # Timed on this thread's own clock (the node, its messages and timer are all
+            # in this thread): another suite on the same cores cannot stretch it to 0.9 s.
+            clock = OwnClock()
             send_waiting_stamp(publishers, 110 * NS)
             assert spin_until(executor, lambda: len(slips) >= 2, 10.0)
-            assert time.monotonic() - sent < 0.9, 'waited the previous max_wait'
+            assert clock.seconds() < 0.9, 'waited the previous max_wait'
             assert node.counters.waited_out == waited_out + 2
         finally:
             probe.destroy()
