@@ -23,7 +23,11 @@ import vehicle_bag_utils as drive
 
 pytestmark = pytest.mark.ros
 CAMBER = -0.03  # rad, the front left wheel's static camber: MF 6.1 takes it
-STARTED = {'max_wait': 1.0, 'front_left.camber': CAMBER}
+WINDOW = 5
+#: The observed forces in a vehicle frame of another name than the default base_link.
+STARTED = {'max_wait': 1.0, 'front_left.camber': CAMBER, 'marker_frame': 'chassis',
+           'vehicle.yaw_inertia': 2700.0, 'observed_force.window': WINDOW}
+OBSERVED = ('vehicle', 'front_axle', 'rear_axle')
 
 
 @pytest.fixture(scope='module')
@@ -41,6 +45,10 @@ def system():
             received = feeder.outputs[(wheel, 'force')] = []
             feeder._subs.append(feeder.node.create_subscription(
                 WrenchStamped, f'{wheel}/force', received.append, RELIABLE))
+        for name in OBSERVED:
+            received = feeder.outputs[(name, 'observed_force')] = []
+            feeder._subs.append(feeder.node.create_subscription(
+                WrenchStamped, f'{name}/observed_force', received.append, RELIABLE))
         try:
             assert spin_until(executor, feeder.connected), 'not discovered'
             yield node, force, feeder
@@ -56,6 +64,8 @@ def system():
 def _send(node, feeder, messages):
     """Feed ``messages``; return how many cycles (joint_states), once all are answered."""
     cycles = sum(topic == '/joint_states' for topic, *_ in messages)
+    spin_for(feeder.executor, 0.05)  # outputs of an earlier test taken, then forgotten
+    feeder.clear()
     feeder.send(node, messages)
     # (The last joint_states waits max_wait for odometry after it.)
     assert spin_until(feeder.executor, lambda: feeder.count('force') >= 4 * cycles, 10.0)
@@ -77,7 +87,6 @@ def test_each_cycles_forces_go_out_before_its_slip_load_and_velocity(system, mon
         published.append(self.topic_name)
         return original(self, msg)
     monkeypatch.setattr(Publisher, 'publish', recording)
-    feeder.clear()
     cycles = _send(node, feeder, drive.drive_messages(duration=0.2, start_ns=1000 * NS))
     monkeypatch.setattr(Publisher, 'publish', original)
     # Where each wheel's i-th output of each kind was published: every wheel's and kind's
@@ -98,7 +107,6 @@ def test_each_cycles_forces_go_out_before_its_slip_load_and_velocity(system, mon
 
 def test_the_forces_are_the_models_of_the_published_slip_camber_load_and_speed(system):
     node, force, feeder = system
-    feeder.clear()
     cycles = _send(node, feeder, drive.drive_messages(duration=0.2, start_ns=1100 * NS))
     assert force.state.active == 'mf61'
     checked = 0
@@ -168,3 +176,16 @@ def test_kwargs_reach_both_nodes_and_destroying_the_estimator_destroys_both():
         for each in (node, force):
             with pytest.raises(_rclpy.InvalidHandle):
                 each.get_name()
+
+
+def test_the_observed_forces_are_in_the_marker_frame_at_the_joint_states_stamps(system):
+    node, force, feeder = system
+    # A parameter set starts the observers afresh: the first WINDOW - 1 stamps fill it.
+    assert node.set_parameters([Parameter('max_wait', value=1.0)])[0].successful
+    messages = drive.drive_messages(duration=0.2, start_ns=1200 * NS)
+    _send(node, feeder, messages)
+    stamps = [stamp for topic, _, stamp, _ in messages if topic == '/joint_states']
+    for name in OBSERVED:
+        got = feeder.outputs[(name, 'observed_force')]
+        assert [_stamp(msg) for msg in got] == stamps[WINDOW - 1:], name
+        assert {msg.header.frame_id for msg in got} == {'chassis'}, name
