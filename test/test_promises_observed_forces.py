@@ -160,3 +160,22 @@ def test_motion_fields_reach_the_balance_unchanged():
                     wheel_speed=np.zeros((1, 4)), effort=np.zeros((1, 4)),
                     normal_load=np.zeros((1, 4)))
     np.testing.assert_array_equal(body_values(motion), [[1.0, 2.0, 12.0, 0.3]])
+
+
+def test_the_live_wheel_fx_takes_each_wheels_own_estimated_load():
+    """The node hands the estimate's loads: f Fz of each wheel's own load, steady spin."""
+    config = build_config({'vehicle.rolling_resistance': 0.015, 'observed_force.window': 3,
+                           **{f'{w}.{leaf}': value for w in ('front_left', 'front_right',
+                                                             'rear_left', 'rear_right')
+                              for leaf, value in (('inertia', 1.2),
+                                                  ('effort_is_torque', True))}})
+    inputs = Inputs(joint_velocity=np.full((1, 4), 50.0), steering=np.zeros((1, 4)),
+                    vx=np.array([15.0]), vy=np.array([0.0]), yaw_rate=np.array([0.0]),
+                    specific_force=np.array([[0.0, 0.0, 9.81]]))
+    loads = np.array([4000.0, 3000.0, 3500.0, 2500.0])
+    torque = np.array([90.0, 60.0, 120.0, 30.0])
+    observer = LiveObserver(config)
+    for i in range(3):
+        row = observer.step(10 ** 9 + i * 10 ** 7, inputs, torque, loads[None], np.ones(4, bool))
+    expected = torque / config.radius - 0.015 * loads  # w' = 0
+    np.testing.assert_allclose(row.wheel_fx[0], expected, rtol=1e-12)
