@@ -72,6 +72,14 @@ class LivePair:
     def __init__(self, tmp_path, processes, source=PAIR):
         """Start ``processes`` with the params file ``source``; connect the recorder."""
         self.logs = {name: tmp_path / f'{name}.log' for name in processes}
+        # The force node's inputs reliable: under load (another suite beside) a run of the
+        # best-effort link from the estimator got 795 of 800 forces, slips or loads lost on
+        # the way, which best effort may do; the pairing is what this test checks.
+        text = Path(source).read_text()
+        assert '    input_reliability: best_effort\n' in text
+        source = tmp_path / f'reliable_{Path(source).name}'
+        source.write_text(text.replace('    input_reliability: best_effort\n',
+                                       '    input_reliability: reliable\n'))
         # As the launch file does: the file's sections for nodes in NAMESPACE.
         params = any_namespace_params(str(source), str(tmp_path))
         self._stack = contextlib.ExitStack()
