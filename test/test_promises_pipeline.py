@@ -146,8 +146,8 @@ def test_a_handed_cycle_is_counted_on_slip_load_and_velocity_and_airborne_at_no_
         return {s.hardware_id: {kv.key: kv.value for kv in s.values}
                 for s in reports[-1].status}
     before = report()
-    force.answer_cycle(2000 * NS, [('rear_left', 0.02, 0.01, 0.0, 3500.0, 15.0),
-                                   ('rear_right', 0.0, 0.0, 0.0, 0.0, 15.0)])
+    force.answer_cycles([(2000 * NS, [('rear_left', 0.02, 0.01, 0.0, 3500.0, 15.0),
+                                      ('rear_right', 0.0, 0.0, 0.0, 0.0, 15.0)])])
     after = report()
     for wheel in ('rear_left', 'rear_right'):
         # Taken as that wheel's W/slip, W/load and W/velocity, its speed from the latter.
