@@ -25,6 +25,7 @@ import numpy as np
 from tire_force_node.bag import topics
 from tire_force_node.bag.decode import KINDS, read_topics, TopicData
 from tire_force_node.bag.errors import BagError
+from tire_force_node.bag.joint_columns import joint_columns
 from tire_force_node.bag.store import BagReader, deserialize, reading
 from tire_force_node.comparison.bag_comparison import load_bag, Window
 from tire_force_node.comparison.observed import ObservedInstants
@@ -118,7 +119,8 @@ class ObservedBagTask:
             wanted = {t: KINDS['force'] for t in axle_topics + wheel_topics + [total]
                       if t in bag.topics}
             data = read_topics(bag, wanted, self.fast, f'reading {bag_path.name}')
-            steer_stamps, steering = _steering(bag, self.joint_states, self.config)
+            steer_stamps, steering = _steering(bag, self.joint_states, self.config,
+                                               self.fast)
         samples = [inputs.samples[w] for w in wheels]
         axles = [data[t] for t in axle_topics]
         stamps = reduce(np.intersect1d, [s.stamp for s in samples]
@@ -141,10 +143,31 @@ class ObservedBagTask:
                                totals.reshape(stamps.size, len(VEHICLE_COLUMNS)))
 
 
-def _steering(bag: BagReader, topic: str, config: EstimatorConfig
+def _steering(bag: BagReader, topic: str, config: EstimatorConfig, fast: bool = True
               ) -> Tuple[np.ndarray, np.ndarray]:
-    """Return the sorted joint_states stamps (ns) and road-wheel angles (N, 4), rad."""
+    """
+    Return the sorted joint_states stamps (ns) and road-wheel angles (N, 4), rad.
+
+    ``fast``: in bulk where every message has the same names (``joint_columns``), else
+    message by message; the same numbers.
+    """
     reader = JointReader(config)
+    bulk = joint_columns(bag, topic) if fast else None
+    if bulk is not None:
+        wheels = reader.read_columns(bulk.names, bulk.velocity, bulk.position)
+        usable = wheels.usable.all(axis=1)
+        stamp_array, steering = bulk.stamp[usable], wheels.steering[usable]
+    else:
+        stamp_array, steering = _steering_by_message(bag, topic, reader)
+    order = np.argsort(stamp_array, kind='stable')
+    steering = steering.reshape(-1, len(config.wheels))[order]
+    stamp_array, first = np.unique(stamp_array[order], return_index=True)
+    return stamp_array, steering[first]
+
+
+def _steering_by_message(bag: BagReader, topic: str, reader: JointReader
+                         ) -> Tuple[np.ndarray, np.ndarray]:
+    """Return the joint_states stamps (ns) and road-wheel angles, in the bag's order."""
     stamps: List[int] = []
     angles: List[np.ndarray] = []
     for _, _, raw in bag.messages([topic]):
@@ -158,11 +181,7 @@ def _steering(bag: BagReader, topic: str, config: EstimatorConfig
         if joints.usable.all():
             stamps.append(stamp)
             angles.append(joints.steering)
-    stamp_array = np.array(stamps, dtype=np.int64)
-    order = np.argsort(stamp_array, kind='stable')
-    steering = np.array(angles).reshape(-1, len(config.wheels))[order]
-    stamp_array, first = np.unique(stamp_array[order], return_index=True)
-    return stamp_array, steering[first]
+    return np.array(stamps, dtype=np.int64), np.array(angles)
 
 
 def instants_of(read: Sequence[ObservedColumns], config: EstimatorConfig, source: str,

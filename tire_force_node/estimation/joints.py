@@ -24,6 +24,14 @@ class WheelJoints(NamedTuple):
     usable: np.ndarray  # (4,) bool: the wheel has every value it needs
 
 
+class WheelColumns(NamedTuple):
+    """N messages' wheel inputs (N, 4), as :class:`WheelJoints` of each (without texts)."""
+
+    velocity: np.ndarray  # joint velocity, rad/s (0 where missing)
+    steering: np.ndarray  # road-wheel angle, rad (0 unsteered or missing)
+    usable: np.ndarray  # bool: the wheel has every value it needs
+
+
 class JointReader:
     """Reads JointState fields for one config; remembers the index of the last name order."""
 
@@ -64,6 +72,39 @@ class JointReader:
                 else:  # the road-wheel angle, from the joint's calibration
                     angles[i] = config.steering_scale[i] * value + config.steering_offset[i]
         return WheelJoints(speeds, angles, tuple(missing), usable)
+
+    def read_columns(self, names: Sequence[str], velocity: np.ndarray,
+                     position: np.ndarray) -> WheelColumns:
+        """
+        Return :meth:`read` of N messages with the same ``names`` at once.
+
+        ``velocity`` and ``position`` (N, their lengths) as in the messages; the same rule
+        as :meth:`read` per message, every number the same.
+        """
+        index = {name: i for i, name in enumerate(names)}
+
+        def column(joint: str, values: np.ndarray) -> np.ndarray:
+            i = index.get(joint)
+            if i is None or i >= values.shape[1]:
+                return np.full(values.shape[0], math.nan)
+            return values[:, i].astype(float)
+        config = self.config
+        count = velocity.shape[0]
+        speeds = np.zeros((count, len(config.wheels)))
+        angles = np.zeros((count, len(config.wheels)))
+        usable = np.ones((count, len(config.wheels)), bool)
+        for i, (joint, steering) in enumerate(zip(config.joints, config.steering_joints)):
+            value = column(joint, velocity)
+            found = np.isfinite(value)
+            usable[:, i] &= found
+            speeds[found, i] = value[found]
+            if steering:
+                value = column(steering, position)
+                found = np.isfinite(value)
+                usable[:, i] &= found
+                angles[found, i] = config.steering_scale[i] * value[found] \
+                    + config.steering_offset[i]
+        return WheelColumns(speeds, angles, usable)
 
     def efforts(self, names: Sequence[str], effort: Sequence[float]) -> np.ndarray:
         """
