@@ -60,6 +60,12 @@ class ObservedInstants:
     #: Whether the model's wheel Fx enters the axle balance (the fit leaves it out where no
     #: wheel Fx is observed: :func:`tire_force_node.fitting.observed.without_unobserved_fx`).
     balance_fx: bool = True
+    #: The wheels' names, in the columns' order (the estimator's), or () if not known.
+    wheels: Tuple[str, ...] = ()
+
+    def tyre_sides(self) -> Tuple[str, ...]:
+        """Return the side each wheel's tyre is mounted on: left (y > 0) or right."""
+        return tuple('left' if y > 0.0 else 'right' for y in self.y)
 
     def wheel_forces(self, model: Union[TireModel, Sequence[TireModel]]
                      ) -> Tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -70,11 +76,11 @@ class ObservedInstants:
         """
         count = self.slip_ratio.shape[1]
         per_wheel = [model] * count if isinstance(model, TireModel) else list(model)
-        left = self.y > 0.0
+        sides = np.array(self.tyre_sides())
         camber = np.zeros(self.slip_ratio.shape) if self.camber is None else self.camber
         parts = []
         for one in {id(m): m for m in per_wheel}.values():
-            for side, mask in (('left', left), ('right', ~left)):
+            for side, mask in (('left', sides == 'left'), ('right', sides == 'right')):
                 wheels = mask & np.array([m is one for m in per_wheel])
                 if not wheels.any():
                     continue

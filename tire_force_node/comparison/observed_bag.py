@@ -203,4 +203,4 @@ def instants_of(read: Sequence[ObservedColumns], config: EstimatorConfig, source
         y=np.asarray(config.y), cg_to_front_axle=float(config['vehicle.cg_to_front_axle']),
         wheelbase=float(config['vehicle.wheelbase']), front=joined('front'),
         rear=joined('rear'), wheel_fx=joined('wheel_fx'), notes=tuple(notes),
-        vehicle=joined('vehicle'))
+        vehicle=joined('vehicle'), wheels=tuple(config.wheels))

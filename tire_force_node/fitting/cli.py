@@ -44,7 +44,8 @@ from tire_force_node.fitting.bag_source import read_bags
 from tire_force_node.fitting.data import (FitData, FitDataError, read_csv, reference_model,
                                           reference_sweep, SWEEPS)
 from tire_force_node.fitting.holdout import holdout_section
-from tire_force_node.fitting.observed import DEFAULT_MIN_SPEED, ObservedFitData
+from tire_force_node.fitting.observed import (DEFAULT_MIN_SPEED, mounting_overrides,
+                                              ObservedFitData)
 from tire_force_node.fitting.observed_bag import read_observed_bags
 from tire_force_node.fitting.observed_report import observed_fit_report, plot_observed
 from tire_force_node.fitting.plot import plot_fit
@@ -341,6 +342,10 @@ def run(args: argparse.Namespace, failures: Optional[List[BagFailure]] = None
         comment += '\none parameter set per axle: front_axle.* and rear_axle.* overrides'
     else:
         shared, overrides = result.fitted.parameters, None
+    sides = mounting_overrides(data, result.fitted) if observed else {}
+    if sides:  # the node evaluates each wheel as the fit did: right tyres mirrored
+        overrides = {**(overrides or {}), **sides}
+        comment += '\neach wheel mounted on its side, as fitted: W.MODEL.tyre_side overrides'
     outputs: List[Output] = [('params file', args.output, lambda path: write_params_file(
         path, args.model, shared, args.node_name, comment=comment, overrides=overrides))]
     if args.report:

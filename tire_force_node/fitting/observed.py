@@ -16,7 +16,7 @@ wheel's Fx (N*4 values), "fy" the two axle forces (then NaN up to N*4).
 from __future__ import annotations
 
 from dataclasses import dataclass, replace
-from typing import Tuple, Union
+from typing import Any, Dict, Tuple, Union
 
 import numpy as np
 from tire_force_node.comparison.observed import (excitation_problem, lateral_sum_squares,
@@ -111,3 +111,21 @@ def without_unobserved_fx(data: ObservedFitData) -> ObservedFitData:
     note = ("no wheel Fx observed (no wheel torques): the model's Fx is left out of the axle "
             "balance (its yaw moment and steering rotation would be the slip ratios' noise)")
     return replace(data, balance_fx=False, notes=data.notes + (note,))
+
+
+def mounting_overrides(data: ObservedInstants, model: Union[TireModel, AxleModels]
+                       ) -> Dict[str, Dict[str, Any]]:
+    """
+    Return {wheel: {'tyre_side': side}}: each wheel's tyre on the side the fit mounted it.
+
+    The balance mounts every tyre on its own side (``ObservedInstants.wheel_forces``: the
+    right wheels mirrored from a left-hand file); the node, the compare and the replay
+    evaluate a model with a ``tyre_side`` (the .tir models) on the side its file says
+    unless a wheel's own ``W.MODEL.tyre_side`` says otherwise. {} for the other models.
+    """
+    one = model.front if isinstance(model, AxleModels) else model
+    if 'tyre_side' not in one.parameters:
+        return {}
+    if len(data.wheels) != len(data.y):
+        raise ValueError(f'{data.source}: the instants do not name their wheels')
+    return {wheel: {'tyre_side': side} for wheel, side in zip(data.wheels, data.tyre_sides())}
