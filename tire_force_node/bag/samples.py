@@ -109,6 +109,10 @@ def unpaired_slips(slip_stamps: np.ndarray, load_stamps: np.ndarray,
     The wheel's load and speed stamps (sorted; no speeds: empty) and the node's timeouts
     (ns): :func:`~tire_force_node.messages.pairing.lost_in_order`.
     """
+    if np.isin(slip_stamps, load_stamps).all() and np.isin(slip_stamps, speed_stamps).all():
+        # Every slip with a load and a speed of its own stamp: the rule holds none of them
+        # and loses none (no stream is open for it), whatever came before.
+        return np.zeros(slip_stamps.size, dtype=bool)
     return np.array(lost_in_order(slip_stamps.tolist(), load_stamps.tolist(),
                                   speed_stamps.tolist(), load_timeout_ns,
                                   velocity_timeout_ns), dtype=bool).reshape(-1)

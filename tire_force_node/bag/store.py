@@ -40,6 +40,9 @@ MESSAGES = conversion.MessageClasses(
     twist_stamped=_TYPES['geometry_msgs/msg/TwistStamped'])
 STRING_CLASS = _TYPES['std_msgs/msg/String']
 
+#: The safe YAML loader, libyaml's where PyYAML was built with it.
+_SAFE_LOADER = getattr(yaml, 'CSafeLoader', yaml.SafeLoader)
+
 STORAGES = {'sqlite3': StoragePlugin.SQLITE3, 'mcap': StoragePlugin.MCAP}
 #: What the library raises on unreadable bag content (ord() of a truncated mcap record
 #: raises TypeError; a bad CDR record raises struct.error, IndexError or SerdeError).
@@ -160,7 +163,10 @@ def sqlite_plan(path: Path) -> Optional[Tuple[List[Path], Optional[Dict[str, int
     if path.is_file():
         return ([path], None) if path.suffix == '.db3' else None
     try:
-        info = yaml.safe_load((path / 'metadata.yaml').read_text())['rosbag2_bagfile_information']
+        # libyaml's parser where PyYAML has it: the same documents, ~10x faster than the
+        # pure-Python one on a metadata file of many topics (a third of a second each open).
+        info = yaml.load((path / 'metadata.yaml').read_text(),
+                         Loader=_SAFE_LOADER)['rosbag2_bagfile_information']
         if info['storage_identifier'] != 'sqlite3' or int(info['version']) > 9 or \
                 str(info.get('compression_mode') or 'none').lower() != 'none':
             return None
