@@ -33,7 +33,7 @@ T0 = 1_700_000_000
 
 @pytest.fixture(scope='module')
 def config():
-    """Return the demo car's estimator config (its joint names, steering calibration)."""
+    """Give the demo car's estimator config (its joint names, steering calibration)."""
     found, _ = config_from_params_file(str(PARAMS))
     return found
 
@@ -83,8 +83,8 @@ def _both(path, config):
 @pytest.mark.parametrize('storage', ('sqlite3', 'mcap'))
 def test_a_regular_log_is_read_in_bulk_with_the_same_numbers(tmp_path, config, storage):
     rows = _regular()
-    bulk, (stamps, angles), (slow_stamps, slow_angles) = _both(_bag(tmp_path, rows, storage),
-                                                              config)
+    path = _bag(tmp_path, rows, storage)
+    bulk, (stamps, angles), (slow_stamps, slow_angles) = _both(path, config)
     assert bulk is not None and bulk.names == tuple(NAMES)
     assert bulk.stamp.size == len(rows) - 3  # the three bad stamps rejected
     assert np.array_equal(bulk.effort[0], rows[0][5])
