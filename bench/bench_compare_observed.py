@@ -4,7 +4,8 @@ Benchmark ``tire_force_compare --reference observed`` on a 10-minute log (not a 
 The log: the simulated car of the demo (``tire_force_make_bag SIM --scenario vehicle
 --duration 600``: its drive with the slalom held to 10 min) estimated with the car file
 (``tire_force_estimate SIM EST --params-file config/vehicle_pair.yaml``: slips, loads, speeds
-and the observed forces), made once (about 6 min of one core) and reused from ``--keep``.
+and the observed forces), made once (about 10 min of one core, nearly all of it the
+simulator's 1 kHz steps) and reused from ``--keep``.
 Timed as a user runs it, a fresh process from its start to its exit, with every model, the
 report and the plot: ``tire_force_compare EST --reference observed --params-file
 config/vehicle_pair.yaml``. Baseline in the same run: the ``--reference measured``

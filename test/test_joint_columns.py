@@ -33,7 +33,7 @@ T0 = 1_700_000_000
 
 @pytest.fixture(scope='module')
 def config():
-    """Give the demo car's estimator config (its joint names, steering calibration)."""
+    """Give the demo car's estimator settings: its joint names and steering calibration."""
     found, _ = config_from_params_file(str(PARAMS))
     return found
 
