@@ -6,7 +6,7 @@ loads and slips (``--reference MODEL``), or the inputs in bags (``--bag``) with 
 measured forces (``W/measured_force``) or, ``--reference observed``, the forces observed
 from the car's motion by ``tire_force_estimate`` (axle lateral forces, wheel Fx; the car's
 ``--params-file`` gives its geometry). Weakly determined parameters of an observed-force
-fit are reported and kept at their start values; ``--per-axle`` fits the front and the rear
+fit are reported and held near their start values by a prior; ``--per-axle`` fits the front and the rear
 tyres' sets apart and writes them as the node's axle overrides.
 Prints the report (errors per load band before and after, fitted values with their
 uncertainty) and writes the fitted model as a ROS 2 params file (``--output``) that
@@ -48,8 +48,9 @@ from tire_force_node.fitting.observed import DEFAULT_MIN_SPEED, ObservedFitData
 from tire_force_node.fitting.observed_bag import read_observed_bags
 from tire_force_node.fitting.observed_report import observed_fit_report, plot_observed
 from tire_force_node.fitting.plot import plot_fit
-from tire_force_node.fitting.problem import (choose_free, fit, fit_determined, FitError,
-                                             FitResult, FitSettings, LOSSES, parse_bounds,
+from tire_force_node.fitting.prior import fit_regularised
+from tire_force_node.fitting.problem import (choose_free, fit, FitError, FitResult,
+                                             FitSettings, LOSSES, parse_bounds,
                                              resolve_bounds, WEAK_RELATIVE_SIGMA, WEIGHTINGS)
 from tire_force_node.fitting.report import fit_report, load_bands
 from tire_force_node.models import make_model, MODEL_NAMES, TireModel
@@ -175,11 +176,12 @@ def build_parser() -> argparse.ArgumentParser:
     solver.add_argument('--weighting', choices=WEIGHTINGS, default='none',
                         help='none: residuals in N; load: residuals divided by Fz '
                         '(default: %(default)s)')
-    solver.add_argument('--max-relative-sigma', type=finite(0.0, ''), metavar='R',
-                        help='a fitted parameter whose 1 sigma exceeds R times its value, '
-                        'or with a near-zero singular value of the Jacobian, is weakly '
-                        'determined: reported, kept at its start value and the others '
-                        f'refitted (default: {WEAK_RELATIVE_SIGMA:g} with --reference '
+    solver.add_argument('--max-relative-sigma', type=finite(0.0, '', strict=True),
+                        metavar='R', help='fit with a prior toward the start values of 1 '
+                        'sigma R |start| (1 where the start is 0): a parameter the data '
+                        'determine less well than that stays near its start and is '
+                        'reported as weakly determined; combinations the data determine '
+                        f'are fitted (default: {WEAK_RELATIVE_SIGMA:g} with --reference '
                         f'{OBSERVED}, else off)')
     solver.add_argument('--max-evaluations', type=int, default=None, metavar='N',
                         help='most model evaluations (default: 100 per free parameter)')
@@ -317,7 +319,7 @@ def run(args: argparse.Namespace, failures: Optional[List[BagFailure]] = None
     if limit is None and observed:
         limit = WEAK_RELATIVE_SIGMA
     result = fit(model, data, free, bounds, settings, notes) if limit is None \
-        else fit_determined(model, data, free, bounds, settings, notes, limit)
+        else fit_regularised(model, data, free, bounds, settings, notes, limit)
     baselines = [reference_model(spec) for spec in args.baseline]
     if observed:
         report = observed_fit_report(result, data, baselines)
@@ -328,7 +330,8 @@ def run(args: argparse.Namespace, failures: Optional[List[BagFailure]] = None
     if held_out is not None:
         report += '\n' + holdout_section(held_out, scored_models(result, baselines),
                                          args.load_bands)
-    weak = ''.join(f'\nweakly determined, kept at the start value: {name} ({why})'
+    weak = ''.join(f'\nweakly determined, drawn toward the start value by the prior: {name} '
+                   f'({why})'
                    for name, why in result.weak)
     comment = (f'{args.model} fitted by {PROG} to the {data.source}\n'
                f'free: {", ".join(result.free)}\n'

@@ -62,6 +62,7 @@ def observed_fit_report(result: FitResult, data: ObservedFitData,
     columns = list(baselines) + [(f'{name} (start)', result.start),
                                  (f'{name} (fitted)', result.fitted)]
     instants = len(data.front)
+    prior = '' if result.prior is None else f', with the prior of {result.prior:g} |start|'
     lines = [f'Fit of {name} to the {data.source}: {instants} instants, '
              f'{result.residual_count} observed force values (axle lateral forces and '
              'wheel Fx).', '']
@@ -75,10 +76,11 @@ def observed_fit_report(result: FitResult, data: ObservedFitData,
               f'evaluations: {result.message}',
               f'- RMS of the residuals: {result.rms_start:.4g} at the start, '
               f'{result.rms:.4g} fitted', '', error_table(columns, data),
-              'Fitted parameters (± 1σ from the Jacobian at the solution):', '',
+              f'Fitted parameters (± 1σ from the Jacobian at the solution{prior}):', '',
               parameter_table(result)]
     if result.weak:
-        lines.append('Weakly determined, not written as fitted (kept at the start value): '
+        lines.append('Weakly determined, drawn toward the start value by the prior (the data '
+                     'add less than the prior): '
                      + '; '.join(f'{n}: {why}' for n, why in result.weak) + '.\n')
     pairs = result.strong_correlations()
     if pairs:

@@ -18,13 +18,14 @@ give an infinite uncertainty.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field
 import math
-from typing import Dict, List, Mapping, Optional, Sequence, Tuple
+from typing import Callable, Dict, List, Mapping, Optional, Sequence, Tuple
 
 import numpy as np
 from scipy.optimize import least_squares
 from tire_force_node.fitting.data import FitData
+from tire_force_node.fitting.losses import data_only_loss
 from tire_force_node.models import Parameter, TireModel
 
 LOSSES = ('linear', 'soft_l1', 'huber', 'cauchy', 'arctan')
@@ -38,8 +39,9 @@ PROBE_STEP = 1.0e-3
 #: Share of a parameter in a direction the data do not determine (a null vector of the
 #: scaled Jacobian) above which its uncertainty is reported as infinite.
 UNDETERMINED_SHARE = 1.0e-3
-#: A fitted value whose 1 sigma exceeds this share of its magnitude is weakly determined
-#: (the default of :func:`fit_determined`, the observed-force fit's rule).
+#: The relative 1 sigma of the prior that holds weakly determined parameters near their
+#: start values (the default of :func:`tire_force_node.fitting.prior.fit_regularised`,
+#: the observed-force fit's rule): a parameter the data tell less well is held by it.
 WEAK_RELATIVE_SIGMA = 0.25
 #: A fitted value within this share of its bound interval from a bound is on the bound.
 BOUND_TOLERANCE = 1.0e-6
@@ -47,6 +49,8 @@ BOUND_TOLERANCE = 1.0e-6
 
 #: (lower, upper) bounds of one parameter; None keeps that side's default.
 Bounds = Tuple[Optional[float], Optional[float]]
+#: Extra residual rows of the free values (a prior): values -> rows.
+PriorRows = Callable[[np.ndarray], np.ndarray]
 
 
 class FitError(ValueError):
@@ -251,8 +255,10 @@ class FitResult:
     message: str
     settings: FitSettings
     notes: Tuple[str, ...] = field(default=())
-    #: (name, why) of the parameters found weakly determined and kept at their start.
+    #: (name, why) of the parameters found weakly determined (held near their start).
     weak: Tuple[Tuple[str, str], ...] = field(default=())
+    #: Relative 1 sigma of the prior toward the start values (None: fitted without one).
+    prior: Optional[float] = None
 
     def strong_correlations(self, limit: float = 0.95) -> List[Tuple[str, str, float]]:
         """Return (name, name, correlation) of pairs with |correlation| above ``limit``."""
@@ -296,14 +302,22 @@ class _Residuals:
         return residual
 
 
+def residual_rms(model: TireModel, data: FitData, weighting: str = 'none') -> float:
+    """Return the RMS of ``model``'s weighted residuals on ``data`` (N, or F/Fz)."""
+    return _rms(_Residuals(model, data, (), weighting)(np.empty(0)))
+
+
 def fit(model: TireModel, data: FitData, free: Sequence[str],
         bounds: Tuple[np.ndarray, np.ndarray], settings: FitSettings = FitSettings(),
-        notes: Sequence[str] = ()) -> FitResult:
+        notes: Sequence[str] = (), prior: Optional[PriorRows] = None) -> FitResult:
     """
     Fit the ``free`` parameters of ``model`` (its values are the start) to ``data``.
 
-    Raises ``FitError`` with too few measured forces for the free parameters, or when the
-    solver does not converge.
+    ``prior``: extra residual rows of the free values (a prior toward some centre,
+    :mod:`tire_force_node.fitting.prior`), minimized with the data's, always quadratic
+    (a robust loss damps only the data rows); the uncertainty then includes them, the
+    RMS values are the data rows' alone. Raises ``FitError`` with too few measured forces
+    for the free parameters, or when the solver does not converge.
     """
     free = tuple(free)
     count = data.measured_count()
@@ -314,9 +328,13 @@ def fit(model: TireModel, data: FitData, free: Sequence[str],
     start = np.array([float(model.parameters[name]) for name in free])
     lower, upper = bounds
     rms_start = _rms(residuals(start))
-    solution = least_squares(residuals, start, bounds=_solver_bounds(model, free, bounds),
+    function, loss = residuals, settings.loss
+    if prior is not None:
+        function = lambda values: np.concatenate([residuals(values), prior(values)])  # noqa: E731
+        loss = data_only_loss(settings.loss, count)
+    solution = least_squares(function, start, bounds=_solver_bounds(model, free, bounds),
                              method='trf',
-                             jac='2-point', x_scale='jac', loss=settings.loss,
+                             jac='2-point', x_scale='jac', loss=loss,
                              f_scale=settings.f_scale, max_nfev=settings.max_evaluations)
     if solution.status <= 0:
         raise FitError(f'the fit did not converge after {solution.nfev} evaluations '
@@ -325,74 +343,15 @@ def fit(model: TireModel, data: FitData, free: Sequence[str],
     fitted = residuals.model_at(solution.x)
     at_bound = tuple(_bound_side(value, low, high, int(active)) for value, low, high, active
                      in zip(solution.x, lower, upper, solution.active_mask))
-    sigma, correlation = _uncertainty(solution.jac, 2.0 * solution.cost, at_bound)
+    prior_squares = float(np.sum(solution.fun[count:] ** 2))
+    sigma, correlation = _uncertainty(solution.jac, 2.0 * solution.cost - prior_squares,
+                                      at_bound, count)
     return FitResult(
         start=model, fitted=fitted, free=free, lower=lower, upper=upper,
         values=np.array([float(fitted.parameters[name]) for name in free]), sigma=sigma,
         at_bound=at_bound, correlation=correlation, residual_count=count,
-        rms_start=rms_start, rms=_rms(solution.fun), evaluations=int(solution.nfev),
+        rms_start=rms_start, rms=_rms(solution.fun[:count]), evaluations=int(solution.nfev),
         message=str(solution.message), settings=settings, notes=tuple(notes))
-
-
-def weak_parameters(result: FitResult, limit: float = WEAK_RELATIVE_SIGMA
-                    ) -> List[Tuple[str, str]]:
-    """
-    Return (name, why) of the free parameters the data determine only weakly.
-
-    Weak: a near-zero singular value of the scaled Jacobian has a share in the parameter
-    (infinite sigma), or its 1 sigma exceeds ``limit`` times its fitted magnitude. A value
-    on a bound (sigma NaN) is not judged here: the report says it is on the bound.
-    """
-    weak = []
-    for name, value, sigma in zip(result.free, result.values, result.sigma):
-        if math.isinf(sigma):
-            weak.append((name, 'a near-zero singular value of the Jacobian (a direction the '
-                               'data do not determine)'))
-        elif math.isfinite(sigma) and sigma > limit * abs(value):
-            ratio = sigma / abs(value) if value else math.inf
-            weak.append((name, f'relative uncertainty 1 sigma / |value| = {ratio:.2g} > '
-                               f'{limit:g}'))
-    return weak
-
-
-def fit_determined(model: TireModel, data: FitData, free: Sequence[str],
-                   bounds: Tuple[np.ndarray, np.ndarray],
-                   settings: FitSettings = FitSettings(), notes: Sequence[str] = (),
-                   limit: float = WEAK_RELATIVE_SIGMA) -> FitResult:
-    """
-    Fit, holding the weakly determined parameters at their start values one by one.
-
-    After each fit the parameters in an undetermined direction (infinite sigma) are all
-    held, else the one of largest relative sigma above ``limit`` (correlated parameters
-    share one weak direction: holding one often determines the others), and the rest
-    refitted, until none is weak. The result fits only the determined parameters;
-    ``weak`` names the others and why. Raises ``FitError`` when no parameter is determined.
-    """
-    free, lower, upper = tuple(free), np.asarray(bounds[0]), np.asarray(bounds[1])
-    weak: List[Tuple[str, str]] = []
-    texts: List[str] = []
-    while True:
-        keep = [i for i, name in enumerate(free) if name not in dict(weak)]
-        kept = tuple(free[i] for i in keep)
-        result = fit(model, data, kept, (lower[keep], upper[keep]), settings,
-                     tuple(notes) + tuple(texts))
-        found = weak_parameters(result, limit)
-        if not found:
-            return replace(result, weak=tuple(weak))
-        undetermined = [item for item in found if math.isinf(
-            result.sigma[result.free.index(item[0])])]
-        worst = undetermined or [max(found, key=lambda item: result.sigma[
-            result.free.index(item[0])] / max(abs(result.values[result.free.index(item[0])]),
-                                              1e-300))]
-        for name, why in worst:
-            weak.append((name, why))
-            texts.append(f'weakly determined, kept at its start value '
-                         f'{float(model.parameters[name]):g} (fitted '
-                         f'{result.values[result.free.index(name)]:.4g}): {name}: {why}')
-        if len(weak) == len(free):
-            raise FitError('no free parameter is determined by these data (' + '; '.join(
-                f'{name}: {why}' for name, why in weak) + '); drive with more excitation '
-                'or free fewer parameters')
 
 
 def _solver_bounds(model: TireModel, free: Sequence[str],
@@ -421,15 +380,20 @@ def _bound_side(value: float, low: float, high: float, active: int) -> str:
     return ''
 
 
-def _uncertainty(jac: np.ndarray, sum_squares: float,
-                 at_bound: Sequence[str]) -> Tuple[np.ndarray, np.ndarray]:
-    """Return (standard errors, correlation matrix) from the Jacobian at the solution."""
+def _uncertainty(jac: np.ndarray, sum_squares: float, at_bound: Sequence[str],
+                 count: int) -> Tuple[np.ndarray, np.ndarray]:
+    """
+    Return (standard errors, correlation matrix) from the Jacobian at the solution.
+
+    ``count``: the data rows (the first ones) of ``jac``, whose ``sum_squares`` give the
+    residual variance; rows after them are a prior's.
+    """
     jac = np.asarray(jac, dtype=float)
     size = jac.shape[1]
     sigma = np.full(size, math.nan)
     correlation = np.full((size, size), math.nan)
     inner = [i for i, bound in enumerate(at_bound) if not bound]
-    dof = jac.shape[0] - len(inner)
+    dof = count - len(inner)
     if not inner or dof <= 0:
         return sigma, correlation
     # Columns scaled to unit length first: the parameters' units differ by 1e5 and more.

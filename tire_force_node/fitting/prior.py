@@ -1,0 +1,115 @@
+"""
+Weakly determined parameters held near their start values by a prior, not fitted to noise.
+
+An observed-force fit sees axle sums, and a model may have parameters the data tell
+apart only in combination: the modified Dugoff's forces stay the same when its
+stiffnesses and mu0 are scaled by s and g_x, g_y by 1/s (exactly while its friction
+does not fall with sliding speed), so each of those parameters alone is undetermined
+while the curve they make together is well determined. Holding such a parameter at its
+start value does not remove the undetermined direction but a determined one: the fit
+then runs along the undetermined direction to make up the shape (on the demo's drive the
+modified Dugoff went to mu0 = 0.12 and a bound, and scored 1.7x a fit to the true forces
+on unseen data).
+
+:func:`fit_regularised` instead adds a Gaussian prior toward the start: one residual row
+per free parameter, ``s * (p - p0) / (R * c)`` with ``c = |p0|`` (1 where p0 = 0), ``R``
+the prior's relative 1 sigma and ``s`` the RMS of the data residuals at the solution
+(the noise level the data's own uncertainty is measured in; found in a few passes). A
+direction the data determine to much better than ``R * c`` moves as in an ordinary fit;
+one they do not stays near the start. A parameter whose 1 sigma with the prior exceeds
+``R * c / sqrt(2)`` (the data add less to it than the prior) is weakly determined: named
+with its uncertainty in ``FitResult.weak`` and the notes.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+import math
+from typing import Sequence, Tuple
+
+import numpy as np
+from tire_force_node.fitting.data import FitData
+from tire_force_node.fitting.problem import (fit, FitError, FitResult, FitSettings,
+                                             residual_rms, WEAK_RELATIVE_SIGMA)
+from tire_force_node.models import TireModel
+
+#: Most fits of one regularised fit: the noise level ``s`` is refined from the solution.
+MAX_PASSES = 4
+#: Passes end when ``s`` changes by less than this share.
+NOISE_TOLERANCE = 0.05
+
+
+@dataclass(frozen=True)
+class Prior:
+    """A Gaussian prior of relative 1 sigma ``relative`` around ``centre`` (see module)."""
+
+    centre: np.ndarray
+    relative: float
+    #: The residuals' noise level the prior rows are measured in (their units).
+    noise: float
+
+    @property
+    def scale(self) -> np.ndarray:
+        """Return ``c``: |centre|, 1 where the centre is 0 (the parameter's unit)."""
+        return np.where(self.centre != 0.0, np.abs(self.centre), 1.0)
+
+    def sigma(self) -> np.ndarray:
+        """Return the prior's 1 sigma of each parameter, in its unit."""
+        return self.relative * self.scale
+
+    def __call__(self, values: np.ndarray) -> np.ndarray:
+        """Return the prior's residual rows at ``values``."""
+        return self.noise * (np.asarray(values, float) - self.centre) / self.sigma()
+
+
+def fit_regularised(model: TireModel, data: FitData, free: Sequence[str],
+                    bounds: Tuple[np.ndarray, np.ndarray],
+                    settings: FitSettings = FitSettings(), notes: Sequence[str] = (),
+                    limit: float = WEAK_RELATIVE_SIGMA) -> FitResult:
+    """
+    Fit ``free`` with a prior of relative 1 sigma ``limit`` toward ``model``'s values.
+
+    The result's ``weak`` names the parameters the prior holds (see module) and the notes
+    say so. Raises ``FitError`` when no parameter is determined by the data, or as
+    :func:`tire_force_node.fitting.problem.fit`.
+    """
+    if not (math.isfinite(limit) and limit > 0.0):
+        raise FitError(f'the relative sigma of the prior must be finite and > 0, got {limit!r}')
+    free = tuple(free)
+    centre = np.array([float(model.parameters[name]) for name in free])
+    rms_start = residual_rms(model, data, settings.weighting)
+    noise, current, evaluations = max(rms_start, np.finfo(float).tiny), model, 0
+    for _ in range(MAX_PASSES):
+        prior = Prior(centre, limit, noise)
+        result = fit(current, data, free, bounds, settings, notes, prior)
+        current, evaluations = result.fitted, evaluations + result.evaluations
+        settled = abs(result.rms - noise) <= NOISE_TOLERANCE * noise
+        noise = max(result.rms, np.finfo(float).tiny)
+        if settled:
+            break
+    weak = held_by_prior(result, prior)
+    if len(weak) == len(free):
+        raise FitError('no free parameter is determined by these data (' + '; '.join(
+            f'{name}: {why}' for name, why in weak) + '); drive with more excitation or '
+            'free fewer parameters')
+    texts = tuple(f'weakly determined, drawn toward its start value {value:g} by the prior '
+                  f'(fitted {fitted:.4g}): {name}: {why}' for (name, why), value, fitted in
+                  ((item, centre[free.index(item[0])],
+                    result.values[free.index(item[0])]) for item in weak))
+    return replace(result, start=model, rms_start=rms_start, weak=tuple(weak), prior=limit,
+                   evaluations=evaluations,
+                   notes=tuple(notes) + (f'prior toward the start values, 1 sigma {limit:g} '
+                                         '|start| (1 where the start is 0), measured in the '
+                                         f'RMS residual {prior.noise:.4g}',) + texts)
+
+
+def held_by_prior(result: FitResult, prior: Prior) -> list:
+    """Return (name, why) of the free parameters whose 1 sigma is mostly the prior's."""
+    weak = []
+    for name, sigma, prior_sigma in zip(result.free, result.sigma, prior.sigma()):
+        if math.isfinite(sigma) and sigma > prior_sigma / math.sqrt(2.0):
+            weak.append((name, f'1 sigma {sigma:.2g} with the prior of {prior_sigma:.2g}: '
+                               'the data add less than the prior'))
+        elif math.isinf(sigma):
+            weak.append((name, 'a direction neither the data nor the prior determine'))
+    return weak
