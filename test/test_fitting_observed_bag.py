@@ -13,9 +13,10 @@ import pytest
 from tire_force_node.car_logs import estimate
 from tire_force_node.common.param_file import model_from_params_file
 from tire_force_node.fitting import cli
+from tire_force_node.fitting.bag_source import read_bags
 from tire_force_node.fitting.data import reference_sweep
-from tire_force_node.fitting.problem import (fit_determined, FitError, resolve_bounds,
-                                             weak_parameters)
+from tire_force_node.fitting.prior import fit_regularised
+from tire_force_node.fitting.problem import FitError, resolve_bounds
 from tire_force_node.models import make_model
 from tire_force_node.simulation import make_bag, vehicle_sim
 
@@ -60,8 +61,9 @@ def test_a_parameter_the_drive_does_not_determine_is_kept_and_named(estimated, t
                 '--max-relative-sigma', '0.01') == 0
     report = capsys.readouterr().out
     _, model = model_from_params_file(out)
-    assert 'Weakly determined, not written as fitted' in report
-    assert model.parameters['LVY'] == make_model('mf61').parameters['LVY']
+    assert 'Weakly determined, drawn toward the start value by the prior' in report
+    # The prior's 1 sigma is 0.01 (LVY starts at 0: in its own unit).
+    assert abs(model.parameters['LVY'] - make_model('mf61').parameters['LVY']) < 0.02
     assert 'LVY' in out.read_text().split('weakly determined')[1]
 
 
@@ -118,7 +120,7 @@ def test_source_combinations_are_checked(tmp_path, capsys, argv, message):
     assert message in capsys.readouterr().err
 
 
-def test_fit_determined_keeps_an_undetermined_parameter_at_its_start():
+def test_the_prior_holds_an_undetermined_parameter_near_its_start():
     # Slip angles below 1 deg: the cornering stiffness (LKY) shows, friction (LMUY) hardly.
     true = make_model('mf61', LKY=0.8, LMUY=0.9)
     data = reference_sweep(true, 'mf61', 'pure', [4000.0], 2001)
@@ -129,13 +131,55 @@ def test_fit_determined_keeps_an_undetermined_parameter_at_its_start():
                                         np.nan)})
     start = make_model('mf61')
     free = ('LKY', 'LMUY')
-    result = fit_determined(start, data, free, resolve_bounds(start, free, {}), limit=0.05)
+    result = fit_regularised(start, data, free, resolve_bounds(start, free, {}), limit=0.05)
     assert [name for name, _ in result.weak] == ['LMUY']
-    assert 'relative uncertainty' in result.weak[0][1] or 'singular' in result.weak[0][1]
-    assert result.free == ('LKY',)
-    assert result.fitted.parameters['LMUY'] == start.parameters['LMUY']
+    assert 'the data add less than the prior' in result.weak[0][1]
+    assert result.free == free and result.prior == 0.05
+    assert abs(result.fitted.parameters['LMUY'] - 1.0) < 2 * 0.05   # two prior sigmas
     assert result.fitted.parameters['LKY'] == pytest.approx(0.8, rel=0.03)
-    assert not weak_parameters(result, 0.05)
     with pytest.raises(FitError, match='no free parameter is determined'):
-        fit_determined(start, data, ('LMUY',), resolve_bounds(start, ('LMUY',), {}),
-                       limit=1e-6)
+        fit_regularised(start, data, ('LMUY',), resolve_bounds(start, ('LMUY',), {}),
+                        limit=1e-6)
+
+
+def test_a_combination_the_data_determine_is_fitted_though_its_parts_are_not():
+    # With a constant friction (friction_reduction 0) the modified Dugoff's forces are the
+    # same for Ca*s, Cb*s, mu0*s, g_x/s and g_y/s (its mu parts rescaled): each parameter
+    # alone is undetermined, the curves they make are not. Holding the worst ones at their
+    # start (gx_quadratic_mu, gx_linear_mu, gy_linear) dropped determined directions, the
+    # slopes of g_x and g_y, and sent the fit along the scale to mu0 0.12 and a bound (Fy
+    # 350 N off on noise of 30 N); the prior keeps them and fixes only the scale.
+    true = make_model('modified_dugoff', friction_reduction=0.0, cornering_stiffness=40000.0,
+                      gy_linear=-3.0, gy_constant=0.9, gx_linear=2.5, gx_constant=1.2)
+    noise_free = reference_sweep(true, 'modified_dugoff', 'pure', [3000.0, 5000.0], 201)
+    rng = np.random.default_rng(1)
+    data = type(noise_free)(**{**noise_free.__dict__, 'curves': (), **{
+        axis: getattr(noise_free, axis) + rng.normal(0.0, 30.0, len(noise_free))
+        for axis in ('fx', 'fy')}})
+    start = make_model('modified_dugoff', friction_reduction=0.0)
+    free = tuple(name for name in start.parameters if name != 'friction_reduction')
+    result = fit_regularised(start, data, free, resolve_bounds(start, free, {}))
+    assert result.free == free and not any(result.at_bound)
+    assert result.rms == pytest.approx(30.0, rel=0.05)
+    for fitted, true_force in zip(noise_free.predict(result.fitted),
+                                  (noise_free.fx, noise_free.fy)):
+        assert np.sqrt(np.mean((fitted - true_force) ** 2)) < 10.0   # a third of the noise
+    # The mu parts of g_x are told only through mu, which the scale moves: the prior's.
+    assert {name for name, _ in result.weak} == {'gx_quadratic_mu', 'gx_linear_mu'}
+
+
+def test_observed_fits_score_on_unseen_data_about_as_well_as_true_force_fits(
+        estimated, tmp_path):
+    # The figure: fitted on the first 15 s to the observed forces, scored against
+    # the simulator's true forces on 15-25 s, at most 1.3x a fit to the true forces.
+    unseen = read_bags([str(estimated)], window=(15.0, None))
+    for model in ('modified_dugoff', 'dugoff'):
+        errors = []
+        for name, extra in (('observed', ['--reference', 'observed', '--params-file',
+                                          str(PARAMS)]), ('true', [])):
+            out = tmp_path / f'{model}_{name}.yaml'
+            assert cli.main(['--model', model, '--bag', str(estimated), '--until', '15',
+                             '-o', str(out), *extra]) == 0
+            fitted = model_from_params_file(out)[1]
+            errors.append(np.sqrt(np.mean((unseen.predict(fitted)[1] - unseen.fy) ** 2)))
+        assert errors[0] <= 1.3 * errors[1], (model, errors)

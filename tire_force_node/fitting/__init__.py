@@ -5,6 +5,8 @@ Fitting tire-model parameters to data: data sources, the least-squares problem, 
   a bag) as :class:`~tire_force_node.fitting.data.FitData`;
 * :mod:`tire_force_node.fitting.problem`: free parameters, bounds and the bounded
   least-squares fit with its uncertainty;
+* :mod:`tire_force_node.fitting.prior`: the fit with a prior toward the start values that
+  holds weakly determined parameters and names them (the observed-force fit's);
 * :mod:`tire_force_node.fitting.report`: errors per load band and the report tables;
 * :mod:`tire_force_node.fitting.cli`: the ``tire_force_fit`` console script.
 

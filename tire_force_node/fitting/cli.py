@@ -6,8 +6,8 @@ loads and slips (``--reference MODEL``), or the inputs in bags (``--bag``) with 
 measured forces (``W/measured_force``) or, ``--reference observed``, the forces observed
 from the car's motion by ``tire_force_estimate`` (axle lateral forces, wheel Fx; the car's
 ``--params-file`` gives its geometry). Weakly determined parameters of an observed-force
-fit are reported and held near their start values by a prior; ``--per-axle`` fits the front and the rear
-tyres' sets apart and writes them as the node's axle overrides.
+fit are reported and drawn toward their start values by a prior; ``--per-axle`` fits the
+front and the rear tyres' sets apart and writes them as the node's axle overrides.
 Prints the report (errors per load band before and after, fitted values with their
 uncertainty) and writes the fitted model as a ROS 2 params file (``--output``) that
 ``tire_force_node --ros-args --params-file FILE`` loads as it is. The outputs (YAML,

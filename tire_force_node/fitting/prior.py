@@ -1,5 +1,5 @@
 """
-Weakly determined parameters held near their start values by a prior, not fitted to noise.
+Weakly determined parameters drawn toward their start values by a prior, not fitted to noise.
 
 An observed-force fit sees axle sums, and a model may have parameters the data tell
 apart only in combination: the modified Dugoff's forces stay the same when its

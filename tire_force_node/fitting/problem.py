@@ -255,7 +255,7 @@ class FitResult:
     message: str
     settings: FitSettings
     notes: Tuple[str, ...] = field(default=())
-    #: (name, why) of the parameters found weakly determined (held near their start).
+    #: (name, why) of the parameters found weakly determined (drawn toward their start).
     weak: Tuple[Tuple[str, str], ...] = field(default=())
     #: Relative 1 sigma of the prior toward the start values (None: fitted without one).
     prior: Optional[float] = None
