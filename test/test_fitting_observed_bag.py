@@ -15,6 +15,7 @@ from tire_force_node.common.param_file import model_from_params_file
 from tire_force_node.fitting import cli
 from tire_force_node.fitting.bag_source import read_bags
 from tire_force_node.fitting.data import reference_sweep
+from tire_force_node.fitting.losses import data_only_loss
 from tire_force_node.fitting.prior import fit_regularised
 from tire_force_node.fitting.problem import FitError, resolve_bounds
 from tire_force_node.models import make_model
@@ -183,3 +184,16 @@ def test_observed_fits_score_on_unseen_data_about_as_well_as_true_force_fits(
             fitted = model_from_params_file(out)[1]
             errors.append(np.sqrt(np.mean((unseen.predict(fitted)[1] - unseen.fy) ** 2)))
         assert errors[0] <= 1.3 * errors[1], (model, errors)
+
+
+@pytest.mark.parametrize('loss', ['soft_l1', 'huber', 'cauchy', 'arctan'])
+def test_the_priors_rows_stay_quadratic_under_a_robust_loss(loss):
+    # scipy's own loss on the data rows, the linear one on the rows after them.
+    z = np.array([0.0, 0.3, 1.0, 2.5, 40.0, 0.7, 9.0])
+    rho = data_only_loss(loss, 5)(z)
+    losses = pytest.importorskip('scipy.optimize._lsq.least_squares').IMPLEMENTED_LOSSES
+    expected = np.empty((3, 5))
+    losses[loss](z[:5], expected, False)
+    assert rho[:, :5] == pytest.approx(expected)
+    assert rho[:, 5:] == pytest.approx(np.array([z[5:], [1.0, 1.0], [0.0, 0.0]]))
+    assert data_only_loss('linear', 5) == 'linear'
