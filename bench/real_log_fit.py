@@ -104,8 +104,8 @@ def fit_and_score(estimated: Path, car: Path, work: Path, split: float,
 def table(rows: Sequence[Row]) -> str:
     """Return the Markdown table of the rows, ratios to the baseline's both-axle RMSE."""
     base = next((row.both for row in rows if row.model == BASELINE), math.nan)
-    lines = ['| model | fitted | held (weak) | front RMSE [N] | rear RMSE [N] | both [N] | '
-             f'× {BASELINE} |', '|---|---|---|---:|---:|---:|---:|']
+    lines = ['| model | fitted | weak (drawn to start) | front RMSE [N] | rear RMSE [N] | '
+             f'both [N] | × {BASELINE} |', '|---|---|---|---:|---:|---:|---:|']
     for row in rows:
         lines.append(f'| {row.model} | {", ".join(row.free)} | {", ".join(row.weak) or "–"} | '
                      f'{row.front:.0f} | {row.rear:.0f} | {row.both:.0f} | '

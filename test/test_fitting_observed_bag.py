@@ -62,10 +62,12 @@ def test_a_parameter_the_drive_does_not_determine_is_kept_and_named(estimated, t
                 '--max-relative-sigma', '0.01') == 0
     report = capsys.readouterr().out
     _, model = model_from_params_file(out)
-    assert 'Weakly determined, drawn toward the start value by the prior' in report
-    # The prior's 1 sigma is 0.01 (LVY starts at 0: in its own unit).
-    assert abs(model.parameters['LVY'] - make_model('mf61').parameters['LVY']) < 0.02
+    assert 'Weakly determined' in report
+    weak = report.split('Weakly determined')[1]
+    assert 'LVY' in weak and 'LKY' not in weak
     assert 'LVY' in out.read_text().split('weakly determined')[1]
+    assert model.parameters['LKY'] == pytest.approx(vehicle_sim.TRUE_TYRE_SCALING['LKY'],
+                                                    rel=0.08)
 
 
 @pytest.mark.parametrize('changes, message', [

@@ -330,8 +330,7 @@ def run(args: argparse.Namespace, failures: Optional[List[BagFailure]] = None
     if held_out is not None:
         report += '\n' + holdout_section(held_out, scored_models(result, baselines),
                                          args.load_bands)
-    weak = ''.join(f'\nweakly determined, drawn toward the start value by the prior: {name} '
-                   f'({why})'
+    weak = ''.join(f'\nweakly determined: {name} ({why})'
                    for name, why in result.weak)
     comment = (f'{args.model} fitted by {PROG} to the {data.source}\n'
                f'free: {", ".join(result.free)}\n'

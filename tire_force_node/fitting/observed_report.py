@@ -79,8 +79,8 @@ def observed_fit_report(result: FitResult, data: ObservedFitData,
               f'Fitted parameters (± 1σ from the Jacobian at the solution{prior}):', '',
               parameter_table(result)]
     if result.weak:
-        lines.append('Weakly determined, drawn toward the start value by the prior (the data '
-                     'add less than the prior): '
+        lines.append('Weakly determined (drawn toward the start value by the prior, or '
+                     'without one where the start is 0): '
                      + '; '.join(f'{n}: {why}' for n, why in result.weak) + '.\n')
     pairs = result.strong_correlations()
     if pairs:

@@ -12,20 +12,22 @@ modified Dugoff went to mu0 = 0.12 and a bound, and scored 1.7x a fit to the tru
 on unseen data).
 
 :func:`fit_regularised` instead adds a Gaussian prior toward the start: one residual row
-per free parameter, ``s * (p - p0) / (R * c)`` with ``c = |p0|`` (1 where p0 = 0), ``R``
-the prior's relative 1 sigma and ``s`` the RMS of the data residuals at the solution
-(the noise level the data's own uncertainty is measured in; found in a few passes). A
-direction the data determine to much better than ``R * c`` moves as in an ordinary fit;
-one they do not stays near the start. A parameter whose 1 sigma with the prior exceeds
-``R * c / sqrt(2)`` (the data add less to it than the prior) is weakly determined: named
-with its uncertainty in ``FitResult.weak`` and the notes.
+per free parameter, ``s * (p - p0) / (R * |p0|)`` with ``R`` the prior's relative 1 sigma
+and ``s`` the RMS of the data residuals at the solution (the noise level the data's own
+uncertainty is measured in; found in a few passes). A direction the data determine to
+much better than ``R * |p0|`` moves as in an ordinary fit; one they do not stays near the
+start. A parameter whose 1 sigma with the prior exceeds ``R * |p0| / sqrt(2)`` (the data
+add less to it than the prior) is weakly determined: named with its uncertainty in
+``FitResult.weak`` and the notes. A parameter that starts at 0 (an offset, a shift) has no
+scale to be relative to: it has no prior and is weak when its 1 sigma exceeds ``R`` times
+its fitted magnitude or the data do not determine it.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass, replace
 import math
-from typing import Sequence, Tuple
+from typing import List, Sequence, Tuple
 
 import numpy as np
 from tire_force_node.fitting.data import FitData
@@ -48,14 +50,9 @@ class Prior:
     #: The residuals' noise level the prior rows are measured in (their units).
     noise: float
 
-    @property
-    def scale(self) -> np.ndarray:
-        """Return ``c``: |centre|, 1 where the centre is 0 (the parameter's unit)."""
-        return np.where(self.centre != 0.0, np.abs(self.centre), 1.0)
-
     def sigma(self) -> np.ndarray:
-        """Return the prior's 1 sigma of each parameter, in its unit."""
-        return self.relative * self.scale
+        """Return the prior's 1 sigma of each parameter, in its unit (inf: no prior)."""
+        return np.where(self.centre != 0.0, self.relative * np.abs(self.centre), math.inf)
 
     def __call__(self, values: np.ndarray) -> np.ndarray:
         """Return the prior's residual rows at ``values``."""
@@ -87,29 +84,41 @@ def fit_regularised(model: TireModel, data: FitData, free: Sequence[str],
         noise = max(result.rms, np.finfo(float).tiny)
         if settled:
             break
-    weak = held_by_prior(result, prior)
+    weak = held_by_prior(result, prior, limit)
     if len(weak) == len(free):
         raise FitError('no free parameter is determined by these data (' + '; '.join(
             f'{name}: {why}' for name, why in weak) + '); drive with more excitation or '
             'free fewer parameters')
-    texts = tuple(f'weakly determined, drawn toward its start value {value:g} by the prior '
-                  f'(fitted {fitted:.4g}): {name}: {why}' for (name, why), value, fitted in
-                  ((item, centre[free.index(item[0])],
-                    result.values[free.index(item[0])]) for item in weak))
+    texts = tuple(f'weakly determined, {_held(centre[free.index(name)])} (fitted '
+                  f'{result.values[free.index(name)]:.4g}): {name}: {why}' for name, why in weak)
     return replace(result, start=model, rms_start=rms_start, weak=tuple(weak), prior=limit,
                    evaluations=evaluations,
                    notes=tuple(notes) + (f'prior toward the start values, 1 sigma {limit:g} '
-                                         '|start| (1 where the start is 0), measured in the '
-                                         f'RMS residual {prior.noise:.4g}',) + texts)
+                                         '|start| (none where the start is 0), measured in '
+                                         f'the RMS residual {prior.noise:.4g}',) + texts)
 
 
-def held_by_prior(result: FitResult, prior: Prior) -> list:
+def _held(start: float) -> str:
+    """Return how a weak parameter starting at ``start`` was treated, in words."""
+    if start == 0.0:
+        return 'fitted without a prior (its start is 0)'
+    return f'drawn toward its start value {start:g} by the prior'
+
+
+def held_by_prior(result: FitResult, prior: Prior, limit: float) -> List[Tuple[str, str]]:
     """Return (name, why) of the free parameters whose 1 sigma is mostly the prior's."""
     weak = []
-    for name, sigma, prior_sigma in zip(result.free, result.sigma, prior.sigma()):
-        if math.isfinite(sigma) and sigma > prior_sigma / math.sqrt(2.0):
+    for name, value, sigma, prior_sigma in zip(result.free, result.values, result.sigma,
+                                               prior.sigma()):
+        if math.isinf(sigma):
+            weak.append((name, 'a direction the data do not determine' + (
+                ' (no prior: its start is 0)' if math.isinf(prior_sigma) else '')))
+        elif math.isnan(sigma):   # on a bound: the report says so
+            continue
+        elif math.isfinite(prior_sigma) and sigma > prior_sigma / math.sqrt(2.0):
             weak.append((name, f'1 sigma {sigma:.2g} with the prior of {prior_sigma:.2g}: '
                                'the data add less than the prior'))
-        elif math.isinf(sigma):
-            weak.append((name, 'a direction neither the data nor the prior determine'))
+        elif math.isinf(prior_sigma) and sigma > limit * abs(value):
+            weak.append((name, f'1 sigma {sigma:.2g} > {limit:g} |value| (no prior: its '
+                               'start is 0)'))
     return weak
