@@ -381,19 +381,19 @@ def _bound_side(value: float, low: float, high: float, active: int) -> str:
 
 
 def _uncertainty(jac: np.ndarray, sum_squares: float, at_bound: Sequence[str],
-                 count: int) -> Tuple[np.ndarray, np.ndarray]:
+                 count: Optional[int] = None) -> Tuple[np.ndarray, np.ndarray]:
     """
     Return (standard errors, correlation matrix) from the Jacobian at the solution.
 
     ``count``: the data rows (the first ones) of ``jac``, whose ``sum_squares`` give the
-    residual variance; rows after them are a prior's.
+    residual variance; rows after them are a prior's (None: every row is data).
     """
     jac = np.asarray(jac, dtype=float)
     size = jac.shape[1]
     sigma = np.full(size, math.nan)
     correlation = np.full((size, size), math.nan)
     inner = [i for i, bound in enumerate(at_bound) if not bound]
-    dof = count - len(inner)
+    dof = (jac.shape[0] if count is None else count) - len(inner)
     if not inner or dof <= 0:
         return sigma, correlation
     # Columns scaled to unit length first: the parameters' units differ by 1e5 and more.
