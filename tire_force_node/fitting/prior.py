@@ -13,8 +13,12 @@ on unseen data).
 
 :func:`fit_regularised` instead adds a Gaussian prior toward the start: one residual row
 per free parameter, ``s * (p - p0) / (R * |p0|)`` with ``R`` the prior's relative 1 sigma
-and ``s`` the RMS of the data residuals at the solution (the noise level the data's own
-uncertainty is measured in; found in a few passes). A direction the data determine to
+and ``s`` the data residuals' effective noise level at the solution (found in a few
+passes): their RMS where they are independent, more where they are correlated in time
+(:mod:`tire_force_node.fitting.autocorrelation`: a 100 Hz series of N residuals with
+lag-1 autocorrelation rho carries the information of N (1 - rho) / (1 + rho) independent
+ones), so a prior of the same R weighs as much against a long correlated log as against
+ones), so a prior of the same R weighs as much against a long correlated log as against
 much better than ``R * |p0|`` moves as in an ordinary fit; one they do not stays near the
 start. A parameter whose 1 sigma with the prior exceeds ``R * |p0| / sqrt(2)`` (the data
 add less to it than the prior) is weakly determined: named with its uncertainty in
@@ -30,6 +34,7 @@ import math
 from typing import List, Sequence, Tuple
 
 import numpy as np
+from tire_force_node.fitting.autocorrelation import effective_noise
 from tire_force_node.fitting.data import FitData
 from tire_force_node.fitting.problem import (fit, FitError, FitResult, FitSettings,
                                              residual_rms, WEAK_RELATIVE_SIGMA)
@@ -75,15 +80,21 @@ def fit_regularised(model: TireModel, data: FitData, free: Sequence[str],
     free = tuple(free)
     centre = np.array([float(model.parameters[name]) for name in free])
     rms_start = residual_rms(model, data, settings.weighting)
-    noise, current, evaluations = max(rms_start, np.finfo(float).tiny), model, 0
+    tiny = np.finfo(float).tiny
+    noise = max(effective_noise(model, data, settings.weighting), tiny)
+    current, evaluations = model, 0
     for _ in range(MAX_PASSES):
         prior = Prior(centre, limit, noise)
         result = fit(current, data, free, bounds, settings, notes, prior)
         current, evaluations = result.fitted, evaluations + result.evaluations
-        settled = abs(result.rms - noise) <= NOISE_TOLERANCE * noise
-        noise = max(result.rms, np.finfo(float).tiny)
+        found = max(effective_noise(current, data, settings.weighting), tiny)
+        settled = abs(found - noise) <= NOISE_TOLERANCE * noise
+        noise = found
         if settled:
             break
+    # The fit's sigma counts every residual as independent (its RMS); the data carry the
+    # information of the effective noise level, which the prior rows were measured in.
+    result = replace(result, sigma=result.sigma * (prior.noise / max(result.rms, tiny)))
     weak = held_by_prior(result, prior, limit)
     if len(weak) == len(free):
         raise FitError('no free parameter is determined by these data (' + '; '.join(
@@ -95,7 +106,8 @@ def fit_regularised(model: TireModel, data: FitData, free: Sequence[str],
                    evaluations=evaluations,
                    notes=tuple(notes) + (f'prior toward the start values, 1 sigma {limit:g} '
                                          '|start| (none where the start is 0), measured in '
-                                         f'the RMS residual {prior.noise:.4g}',) + texts)
+                                         f'the effective noise {prior.noise:.4g} (RMS '
+                                         f'{result.rms:.4g}, correlated in time)',) + texts)
 
 
 def _held(start: float) -> str:

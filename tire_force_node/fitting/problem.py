@@ -302,9 +302,14 @@ class _Residuals:
         return residual
 
 
+def residual_vector(model: TireModel, data: FitData, weighting: str = 'none') -> np.ndarray:
+    """Return ``model``'s weighted residuals on ``data``, every measured Fx then Fy."""
+    return _Residuals(model, data, (), weighting)(np.empty(0))
+
+
 def residual_rms(model: TireModel, data: FitData, weighting: str = 'none') -> float:
     """Return the RMS of ``model``'s weighted residuals on ``data`` (N, or F/Fz)."""
-    return _rms(_Residuals(model, data, (), weighting)(np.empty(0)))
+    return _rms(residual_vector(model, data, weighting))
 
 
 def fit(model: TireModel, data: FitData, free: Sequence[str],
