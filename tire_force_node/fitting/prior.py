@@ -18,9 +18,9 @@ passes): their RMS where they are independent, more where they are correlated in
 (:mod:`tire_force_node.fitting.autocorrelation`: a 100 Hz series of N residuals with
 lag-1 autocorrelation rho carries the information of N (1 - rho) / (1 + rho) independent
 ones), so a prior of the same R weighs as much against a long correlated log as against
-ones), so a prior of the same R weighs as much against a long correlated log as against
-much better than ``R * |p0|`` moves as in an ordinary fit; one they do not stays near the
-start. A parameter whose 1 sigma with the prior exceeds ``R * |p0| / sqrt(2)`` (the data
+the few independent samples it is worth; the parameters' 1 sigma is measured in ``s``
+too. A direction the data determine to much better than ``R * |p0|`` moves as in an
+ordinary fit; one they do not stays near the start. A parameter whose 1 sigma with the prior exceeds ``R * |p0| / sqrt(2)`` (the data
 add less to it than the prior) is weakly determined: named with its uncertainty in
 ``FitResult.weak`` and the notes. A parameter that starts at 0 (an offset, a shift) has no
 scale to be relative to: it has no prior and is weak when its 1 sigma exceeds ``R`` times
