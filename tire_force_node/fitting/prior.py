@@ -22,9 +22,10 @@ the few independent samples it is worth; the parameters' 1 sigma is measured in 
 too. A direction the data determine to much better than ``R * |p0|`` moves as in an
 ordinary fit; one they do not stays near the start. A parameter whose 1 sigma with the
 prior exceeds ``R * |p0| / sqrt(2)`` (the data add less to it than the prior) is weakly
-determined: named with its uncertainty in ``FitResult.weak`` and the notes. A parameter that starts at 0 (an offset, a shift) has no
-scale to be relative to: it has no prior and is weak when its 1 sigma exceeds ``R`` times
-its fitted magnitude or the data do not determine it.
+determined: named with its uncertainty in ``FitResult.weak`` and the notes. A parameter
+that starts at 0 (an offset, a shift) has no scale to be relative to: it has no prior and
+is weak when its 1 sigma exceeds ``R`` times its fitted magnitude or the data do not
+determine it.
 """
 
 from __future__ import annotations
