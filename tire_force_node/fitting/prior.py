@@ -13,8 +13,9 @@ on unseen data).
 
 :func:`fit_regularised` instead adds a Gaussian prior toward the start: one residual row
 per free parameter, ``s * (p - p0) / (R * |p0|)`` with ``R`` the prior's relative 1 sigma
-and ``s`` the data residuals' effective noise level at the solution (found in a few
-passes): their RMS where they are independent, more where they are correlated in time
+and ``s`` the data residuals' effective noise level at the solution of the fit without
+the prior (the data's noise and the model's irreducible misfit): their RMS where they
+are independent, more where they are correlated in time
 (:mod:`tire_force_node.fitting.autocorrelation`: a 100 Hz series of N residuals with
 lag-1 autocorrelation rho carries the information of N (1 - rho) / (1 + rho) independent
 ones), so a prior of the same R weighs as much against a long correlated log as against
@@ -40,11 +41,6 @@ from tire_force_node.fitting.data import FitData
 from tire_force_node.fitting.problem import (fit, FitError, FitResult, FitSettings,
                                              residual_rms, WEAK_RELATIVE_SIGMA)
 from tire_force_node.models import TireModel
-
-#: Most fits of one regularised fit: the noise level ``s`` is refined from the solution.
-MAX_PASSES = 4
-#: Passes end when ``s`` changes by less than this share.
-NOISE_TOLERANCE = 0.05
 
 
 @dataclass(frozen=True)
@@ -82,17 +78,14 @@ def fit_regularised(model: TireModel, data: FitData, free: Sequence[str],
     centre = np.array([float(model.parameters[name]) for name in free])
     rms_start = residual_rms(model, data, settings.weighting)
     tiny = np.finfo(float).tiny
-    noise = max(effective_noise(model, data, settings.weighting), tiny)
-    current, evaluations = model, 0
-    for _ in range(MAX_PASSES):
-        prior = Prior(centre, limit, noise)
-        result = fit(current, data, free, bounds, settings, notes, prior)
-        current, evaluations = result.fitted, evaluations + result.evaluations
-        found = max(effective_noise(current, data, settings.weighting), tiny)
-        settled = abs(found - noise) <= NOISE_TOLERANCE * noise
-        noise = found
-        if settled:
-            break
+    # The noise is the data's: measured at the fit without the prior (the model's best
+    # match, noise and irreducible misfit), not at the start, whose misfit to the data
+    # would count as correlated noise and hold the fit at the start.
+    unregularised = fit(model, data, free, bounds, settings, notes)
+    noise = max(effective_noise(unregularised.fitted, data, settings.weighting), tiny)
+    prior = Prior(centre, limit, noise)
+    result = fit(model, data, free, bounds, settings, notes, prior)
+    evaluations = unregularised.evaluations + result.evaluations
     # The fit's sigma counts every residual as independent (its RMS); the data carry the
     # information of the effective noise level, which the prior rows were measured in.
     result = replace(result, sigma=result.sigma * (prior.noise / max(result.rms, tiny)))
