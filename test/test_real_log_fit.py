@@ -22,11 +22,18 @@ real_log_fit = importlib.import_module('real_log_fit')
 UNTIL = 300.0
 
 
-def test_fitted_models_rank_against_the_linear_baseline_on_the_unseen_part(tmp_path):
+@pytest.fixture(scope='module')
+def prepared(tmp_path_factory):
+    """Return (work folder, estimated bag, car file) of the whole log, made once."""
     real = shared_dir('real_data')
     if not (real / real_log_fit.LOG).is_file():
         pytest.skip(f'{real_log_fit.LOG} not in {real}')
-    estimated, car = real_log_fit.prepare(real, tmp_path)
+    work = tmp_path_factory.mktemp('av21')
+    return (work, *real_log_fit.prepare(real, work))
+
+
+def test_fitted_models_rank_against_the_linear_baseline_on_the_unseen_part(prepared):
+    tmp_path, estimated, car = prepared
     split = real_log_fit.FIT_SHARE * UNTIL
     rows = {row.model: row for row in real_log_fit.fit_and_score(
         estimated, car, tmp_path, split, UNTIL, list(real_log_fit.FITS))}
@@ -42,3 +49,17 @@ def test_fitted_models_rank_against_the_linear_baseline_on_the_unseen_part(tmp_p
     assert base.free == ('cornering_stiffness', 'lateral_offset')
     fitted = (tmp_path / 'fit_linear.yaml').read_text()
     assert 'longitudinal_stiffness: 80000.0' in fitted   # kept, not tuned to the noise
+
+
+def test_on_the_whole_log_the_best_model_beats_the_baseline(prepared):
+    # The issue's figure on the whole log (the page's table): fitted on the first 60 %,
+    # the Magic Formula (the best there) at least as good as the linear baseline. With the
+    # prior measured in the residuals' plain RMS (the 25 Hz residuals counted as
+    # independent) it was 1.049 of it, and the best model (mf61) only tied.
+    tmp_path, estimated, car = prepared
+    split = real_log_fit.FIT_SHARE * real_log_fit.LOG_SECONDS
+    rows = {row.model: row for row in real_log_fit.fit_and_score(
+        estimated, car, tmp_path, split, None, ['linear', 'magic_formula'])}
+    table = real_log_fit.table(list(rows.values()))
+    assert rows['linear'].samples == 1210, table
+    assert rows['magic_formula'].both <= rows['linear'].both, table
