@@ -77,8 +77,11 @@ demo: $(STAMP)
 	@echo "drive: $(OUT)/report_drive/report.md; bags: $(OUT)/vehicle (simulated), $(OUT)/estimated,"
 	@echo "$(OUT)/replayed (node outputs); fits: $(OUT)/fit, $(OUT)/truth/fit; paper: $(OUT)/paper"
 
+# Two processes (pytest-xdist), a test module each at a time: the colcon user's suite (the
+# packaging test, first) runs beside the rest of the suite, so `make test` takes about as long
+# as one suite, and every run is a run beside another suite.
 test: $(STAMP)
-	$(BIN)/python -m pytest test
+	$(BIN)/python -m pytest test -n 2 --dist loadscope
 
 clean:
 	rm -rf $(VENV) build install log $(OUT)

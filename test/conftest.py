@@ -10,3 +10,10 @@ import ros_domain
 DOMAIN = ros_domain.claim()
 os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
 os.environ['ROS_DOMAIN_ID'] = str(DOMAIN.domain)
+
+
+def pytest_collection_modifyitems(items):
+    """Run the colcon packaging test first: under ``make test`` it is one process's share."""
+    # Stable sort: the longest test (the whole suite again, under colcon test) starts while
+    # the other process takes the rest; every other test keeps its order.
+    items.sort(key=lambda item: item.get_closest_marker('colcon') is None)

@@ -87,8 +87,11 @@ def user_environment(venv, **extra):
     def without_mine(value):
         return os.pathsep.join(p for p in value.split(os.pathsep) if p and mine not in p)
 
+    # Not the running test's own (pytest-xdist's worker, the current test): a user's shell
+    # has none, and the inner pytest must not take itself for a worker.
     env = {k: v for k, v in os.environ.items()
-           if k not in ('PYTHONPATH', '_ROS_WHEELS_BOOTSTRAP_COMPLETE')}
+           if k not in ('PYTHONPATH', '_ROS_WHEELS_BOOTSTRAP_COMPLETE', 'PYTEST_CURRENT_TEST')
+           and not k.startswith('PYTEST_XDIST_')}
     for name in ('LD_LIBRARY_PATH', 'AMENT_PREFIX_PATH'):  # the running venv's, if any
         if without_mine(env.pop(name, '')):
             env[name] = without_mine(os.environ[name])
