@@ -231,6 +231,18 @@ def ros_context():
         rclpy.try_shutdown(context=ctx)
 
 
+def node_state_from_params_file(params_file):
+    """Return the state a TireForceNode starts in from ``params_file`` (its own context)."""
+    from tire_force_node.node import TireForceNode  # the node only for the tests using it
+    with ros_context() as context:
+        node = TireForceNode(context=context,
+                             cli_args=['--ros-args', '--params-file', str(params_file)])
+        try:
+            return node.state  # immutable: it outlives the node
+        finally:
+            node.destroy_node()
+
+
 def stop_process(process, sig=signal.SIGINT, timeout_s=10.0):
     """Send ``sig``, wait up to ``timeout_s``, kill if still running; return the exit code."""
     if process.poll() is None:

@@ -8,7 +8,7 @@ its YAML must give the live node's front and rear wheels those sets.
 
 from pathlib import Path
 
-from node_test_utils import ros_context
+from node_test_utils import node_state_from_params_file
 import numpy as np
 import pytest
 from tire_force_node.car_logs import estimate
@@ -80,22 +80,14 @@ def test_per_axle_fit_recovers_front_and_rear_and_the_node_takes_it(estimated, t
     text = report.read_text()
     assert 'front_axle.LKY' in text and 'rear_axle.LKY' in text
     # The live node reads the file unchanged: its front and rear wheels get the two sets.
-    from tire_force_node.node import TireForceNode
-    with ros_context() as context:
-        node = TireForceNode(context=context, cli_args=['--ros-args', '--params-file',
-                                                        str(out)])
-        try:
-            state = node.state
-            assert state.active == 'mf61'
-            for wheel, value in (('front_left', front), ('front_right', front),
-                                 ('rear_left', rear), ('rear_right', rear)):
-                assert state.model_of(wheel).parameters['LKY'] == value
-            probe = np.array([[0.0], [0.05], [4000.0], [20.0], [0.0]])
-            fy = {w: float(state.model_of(w).forces(*probe).fy[0])
-                  for w in ('front_left', 'rear_left')}
-            assert fy['rear_left'] < fy['front_left'] - 100.0  # stiffer rear: more |Fy|
-        finally:
-            node.destroy_node()
+    state = node_state_from_params_file(out)
+    assert state.active == 'mf61'
+    for wheel, value in (('front_left', front), ('front_right', front),
+                         ('rear_left', rear), ('rear_right', rear)):
+        assert state.model_of(wheel).parameters['LKY'] == value
+    probe = np.array([[0.0], [0.05], [4000.0], [20.0], [0.0]])
+    fy = {w: float(state.model_of(w).forces(*probe).fy[0]) for w in ('front_left', 'rear_left')}
+    assert fy['rear_left'] < fy['front_left'] - 100.0  # stiffer rear: more |Fy|
 
 
 def test_per_axle_needs_observed_forces(tmp_path, capsys):

@@ -11,7 +11,7 @@ wheels on the file's side: at 0.05 rad and 4 kN about 130 N more or less Fy.
 
 from pathlib import Path
 
-from node_test_utils import ros_context
+from node_test_utils import node_state_from_params_file
 import numpy as np
 import pytest
 from tire_force_node.car_logs import estimate
@@ -93,16 +93,9 @@ def test_the_fits_yaml_gives_node_and_compare_each_wheel_the_fits_forces(drive, 
                                  camber=data.camber[:, 1]).fy
     assert np.max(np.abs(mirrored - on_file_side)) > 50.0
     _assert_as_fitted(_compare_models(out), data, fitted)
-    from tire_force_node.node import TireForceNode
-    with ros_context() as context:
-        node = TireForceNode(context=context, cli_args=['--ros-args', '--params-file',
-                                                        str(out)])
-        try:
-            state = node.state
-            assert state.active == 'mf61'
-            _assert_as_fitted({w: state.model_of(w) for w in WHEELS}, data, fitted)
-        finally:
-            node.destroy_node()
+    state = node_state_from_params_file(out)
+    assert state.active == 'mf61'
+    _assert_as_fitted({w: state.model_of(w) for w in WHEELS}, data, fitted)
 
 
 def test_a_per_axle_fit_keeps_each_axles_set_and_each_wheels_side(drive, tmp_path):
