@@ -32,6 +32,11 @@ class SequenceGaps:
         # Each writer's last number, the most recently heard last.
         self._last: List[int] = []
 
+    @property
+    def heard(self) -> bool:
+        """Say whether any numbered message was received."""
+        return bool(self._last)
+
     def see(self, sequence: int) -> None:
         """Take the publication sequence number (>= 1) of a message received."""
         last = self._last

@@ -52,7 +52,6 @@ class StampGaps:
         self.previous_ns = 0
         self._stamp_missed = 0
         self._sequences = SequenceGaps()
-        self._numbered = False
         self.jumps = 0
         self._intervals: Deque[int] = deque(maxlen=WINDOW)
         # Intervals received before the period was known: counted when it is.
@@ -73,7 +72,7 @@ class StampGaps:
     @property
     def missed(self) -> int:
         """Return the messages missed: by their sequence numbers once any came with one."""
-        return self._sequences.missed if self._numbered else self._stamp_missed
+        return self._sequences.missed if self._sequences.heard else self._stamp_missed
 
     def see(self, stamp_ns: int, sequence: int = 0) -> bool:
         """
@@ -83,7 +82,6 @@ class StampGaps:
         messages (0) and repeats of the previous stamp count no gap and no jump.
         """
         if sequence > 0:
-            self._numbered = True
             self._sequences.see(sequence)
         if not stamp_ns or stamp_ns == self.previous_ns:
             return False
@@ -93,7 +91,7 @@ class StampGaps:
         if stamp_ns < previous:
             self.jumps += 1
             return True
-        if self._numbered:  # counted exactly by the numbers
+        if self._sequences.heard:  # counted exactly by the numbers
             return False
         interval = stamp_ns - previous
         self._intervals.append(interval)
