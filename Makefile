@@ -81,7 +81,7 @@ demo: $(STAMP)
 # packaging test, first) runs beside the rest of the suite, so `make test` takes about as long
 # as one suite, and every run is a run beside another suite.
 test: $(STAMP)
-	$(BIN)/python -m pytest test -n 2 --dist loadscope
+	$(BIN)/python -m pytest test -n 2 --dist loadscope --no-loadscope-reorder
 
 clean:
 	rm -rf $(VENV) build install log $(OUT)
