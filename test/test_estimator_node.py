@@ -384,12 +384,17 @@ def test_a_backlog_of_imu_samples_is_taken_before_joint_states_are_decided(syste
         time.sleep(0.5)  # all in the node's reader queues, none taken yet
         assert spin_until(feeder.executor,
                           lambda: node.counters.joint_states - before.joint_states == 20)
+        expected = offline_outputs(tmp_path, messages, node.config)
+        assert sum(len(values) for values in expected.values()) == 12 * 20
+        # The node has answered; its 240 outputs still have to reach the feeder's callbacks,
+        # which on a busy machine takes more than a fixed 0.1 s (4 suites on 2 cores: 4 of
+        # 20 not yet taken). Then a while longer, for any output too many.
+        assert spin_until(feeder.executor, lambda: all(
+            len(feeder.outputs[key]) >= len(values) for key, values in expected.items()))
         spin_for(feeder.executor, 0.1)
         # Only the last joint_states has no odometry after it: held, as offline.
         assert (node.counters.held - before.held, node.counters.joint_states
                 - before.joint_states, node.counters.imu - before.imu) == (1, 20, 40)
-        expected = offline_outputs(tmp_path, messages, node.config)
-        assert sum(len(values) for values in expected.values()) == 12 * 20
         for key, values in expected.items():
             assert [live_values(msg, key[1]) for msg in feeder.outputs[key]] == values, key
     finally:
